@@ -215,7 +215,8 @@ typedef struct aswOption_ {
   int posture_maxiter;     // Newton iterations per frame
   int multistart;          // starting postures tried on a cold start
   aswNum jump_tol;         // joint-coordinate change that counts as a branch jump [rad]
-  aswNum deriv_step;       // wheel-angle step for posture derivatives [rad]
+  aswNum deriv_step;       // step along the posture path for its second derivatives
+                           // (docs/model.md §8; default 3e-4) [rad]
   int check_branches;      // every N frames look for a lower branch (0 = never)
   int check_stationarity;  // 1: fill aswFrame.stationarity (Eq. 4 in body coordinates, a
                            // 24 x 22 least squares per frame); 0: leave it 0

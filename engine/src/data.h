@@ -6,6 +6,7 @@
 #define ASW_DATA_H
 
 #include "armsweep.h"
+#include "qp.h"
 
 struct aswData_ {
   const aswModel* model;  // borrowed: the model the workspace was made for
@@ -24,6 +25,9 @@ struct aswData_ {
   int qp_warm;
   aswNum paper_a[ASW_MAXMUS];  // last activations of the paper's scheme (its warm start)
   int paper_warm;
+  // Simplex bases of the demand and capacity LPs of the last frame (their warm starts).
+  aswLpBasis lp_demand, lp_capacity;
+  aswNum dem_nu[4];       // multipliers of the demand's secondary QP (its warm start)
 };
 
 #endif  // ASW_DATA_H

@@ -448,13 +448,24 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
   memset(&qi, 0, sizeof(qi));
   aswDemandInfo di;
   memset(&di, 0, sizeof(di));
-  aswNum ad[ASW_MAXMUS];
-  aswNum nu_d[4] = {0};
-  aswu_demand(ad, nu_d, &di, Wt, bt, n, nrow, &qo);
+  // The demand's own activations (its secondary QP) are needed only for the min/max criterion
+  // and over capacity; otherwise the LP alone gives the demand.
+  aswNum ad[ASW_MAXMUS] = {0};
+  aswu_demand(NULL, NULL, &di, &d->lp_demand, Wt, bt, n, nrow, &qo);
   f->demand = di.status == ASW_SOLVE_OPTIMAL ? di.demand : 0;
+  int haveAd = 0;
+  if (o->criterion == ASW_CRIT_MINMAX || f->demand > 1 + 1e-9) {
+    aswu_demand(ad, d->dem_nu, &di, &d->lp_demand, Wt, bt, n, nrow, &qo);
+    haveAd = 1;
+  }
   if (!d->qp_warm) memset(d->qp_nu, 0, sizeof(d->qp_nu));
   int over = 0;
-  switch (o->criterion) {
+  // A demand above 1 means that no activations in [0, 1] balance the load: the criterion's
+  // solve would only prove it again (the paper's scheme by running to its iteration limit).
+  const int skip = o->criterion != ASW_CRIT_MINMAX && f->demand > 1 + 1e-9;
+  if (skip) {
+    qi.status = ASW_SOLVE_INFEASIBLE;
+  } else switch (o->criterion) {
     case ASW_CRIT_PAPER: {
       // Warm start from the previous frame, as the paper does (Section 5). With the paper's
       // fixed shift eps the scheme can stall where the feasible set is thin (demand near 1):
@@ -492,9 +503,14 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
     // No activations in [0, 1] balance the load (or the solve failed): report the demand's
     // activations, which reach the smallest ceiling above 1 that balances it.
     over = 1;
+    if (!haveAd) aswu_demand(ad, d->dem_nu, &di, &d->lp_demand, Wt, bt, n, nrow, &qo);
     memcpy(a, ad, sizeof(aswNum) * (size_t)n);
-    memset(d->qp_nu, 0, sizeof(d->qp_nu));
-    d->qp_warm = 0;
+    if (!skip) {
+      // After a failed solve the multipliers can be huge: no warm start from them. (A skipped
+      // solve keeps those of the last balanced frame.)
+      memset(d->qp_nu, 0, sizeof(d->qp_nu));
+      d->qp_warm = 0;
+    }
   } else {
     d->qp_warm = o->criterion == ASW_CRIT_QP || o->criterion == ASW_CRIT_POLY;
   }
@@ -514,7 +530,7 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
     aswNum b3[3] = {bt[0], bt[1], P->yr}, g3[3] = {0, 0, o->turn_dir >= 0 ? 1 : -1};
     aswNum T = 0, acap[ASW_MAXMUS];
     aswCapacityInfo ci;
-    aswu_capacity(&T, acap, &ci, Wt, b3, g3, n, 3, 0, &qo);
+    aswu_capacity(&T, acap, &ci, &d->lp_capacity, Wt, b3, g3, n, 3, 0, &qo);
     f->capacity = ci.status == ASW_SOLVE_OPTIMAL ? T : 0;
     // No activations in [0, 1] hold the posture whatever the torque: the capacity is not 0 but
     // undefined; flag it so that it is not read as a real zero.

@@ -25,7 +25,7 @@ void asw_defaultOption(aswOption* opt) {
   opt->posture_maxiter = 60;
   opt->multistart = 24;
   opt->jump_tol = 0.2;
-  opt->deriv_step = 5e-3;
+  opt->deriv_step = 3e-4;
   opt->check_branches = 0;
   opt->check_stationarity = 0;
 }
@@ -571,14 +571,10 @@ static void predictPose(const aswData* d, aswNum theta, aswPose* p) {
   }
 }
 
-aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
-                           const aswCockpit* c, aswNum theta, aswFrame* f) {
-  if (!m || !d || !c || !f) return ASW_ERR_INVALID;
-  aswOption defopt;
-  if (!opt) {
-    asw_defaultOption(&defopt);
-    opt = &defopt;
-  }
+// The posture at theta into f; on a converged frame *fin_out is the evaluation (with
+// derivatives) at the final posture, for the path derivatives of asw_solveFrame.
+static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
+                              const aswCockpit* c, aswNum theta, aswFrame* f, Eval* fin_out) {
   Target tg;
   makeTarget(c, theta, &tg);
   memset(f, 0, sizeof(*f));
@@ -597,7 +593,8 @@ aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
 
   aswPose p;
   SqpInfo info = {0};
-  Eval fin;  // the evaluation at the final posture
+  Eval* fin0 = fin_out;  // the evaluation at the final posture
+#define fin (*fin0)
   int solved = 0;
   if (d->warm) {
     p = d->prev;
@@ -614,7 +611,7 @@ aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
     int feasible = 0, iters = 0;
     aswNum H;
     solved = coldStart(m, opt, &tg, &p, &H, &feasible, &d->evals, &iters);
-    if (solved) evaluate(m, &tg, &p, &fin, 0);
+    if (solved) evaluate(m, &tg, &p, &fin, 1);
     f->iterations += iters;
     if (!solved) {
       f->status = feasible ? ASW_FRAME_NO_CONVERGENCE : ASW_FRAME_OUT_OF_REACH;
@@ -649,102 +646,226 @@ aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
     asw_checkStationarity(m, c, theta, &f->bodies, &f->stationarity, NULL, NULL);
   }
   return ASW_OK;
+#undef fin
 }
 
-// Solve at theta starting from p (no warm-start bookkeeping) to the tight tolerance the
-// posture-path derivatives need; Pc (7 x 7, nullable) is a curvature estimate to start from.
-// 1 on success.
-static int solveNear(const aswModel* m, const aswOption* opt, const aswCockpit* c, aswNum theta,
-                     aswPose* p, const aswNum* Pc, long* evals) {
-  Target tg;
-  makeTarget(c, theta, &tg);
-  SqpInfo info;
-  aswOption o = *opt;
-  o.posture_tol = fmin(o.posture_tol, 1e-12);
-  aswNum P[ASW_NDOF * ASW_NDOF];
-  int haveP = Pc != NULL;
-  if (Pc) memcpy(P, Pc, sizeof(P));
-  sqp(m, &o, &tg, p, &info, evals, Pc ? P : NULL, Pc ? &haveP : NULL, NULL);
-  if (!info.converged) {
-    // Accept a near-converged derivative solve: one more SQP pass from where it stopped.
-    o.posture_tol = 1e-10;
-    sqp(m, &o, &tg, p, &info, evals, NULL, NULL, NULL);
+// opt, or the defaults (in *buf) when it is NULL.
+static const aswOption* optionsOrDefault(const aswOption* opt, aswOption* buf) {
+  if (opt) return opt;
+  asw_defaultOption(buf);
+  return buf;
+}
+
+aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
+                           const aswCockpit* c, aswNum theta, aswFrame* f) {
+  if (!m || !d || !c || !f) return ASW_ERR_INVALID;
+  aswOption defopt;
+  Eval fin;
+  return solvePosture(m, d, optionsOrDefault(opt, &defopt), c, theta, f, &fin);
+}
+
+//------------------------------------------------------------------------------------------------
+// Path derivatives (docs/model.md §8).
+//
+// The posture path x(theta) is defined by the optimality conditions F = grad H + G^T lam = 0,
+// g = 0, which hold at every theta. Differentiating them once gives the tangent x' from the
+// reduced Hessian; differentiating twice gives x'' from the same matrix and the second
+// derivatives of F and g along the tangent. Everything is written in the chart
+// u -> x* (+) u of aswk_step at the solution x*, in which F is the gradient with respect to
+// the pose's own increments (equal to the chart gradient to first order because F(x*) = 0).
+//   first order:  G x' = -g_th,   K x' + G^T lam' + (G_th)^T lam = 0
+//   second order: G x'' = -g'',   K x'' + G^T lam'' = -Psi''
+// with g'' and Psi'' the second derivatives of g and F along the line x* (+) s x', theta + s
+// (lam + s lam' in F). The null-space parts need only Z^T K, and since K is symmetric
+// Z^T K p = (K Z)^T p for any p: two differences of the analytic gradient along Z give all
+// of it. The second derivatives along the line come from one evaluation on either side.
+// Four evaluations in all, against the four extra tightly converged posture solves of
+// five-point stencils on the solution path.
+
+// Derivatives of g and G with respect to theta at a fixed posture: central differences of the
+// grip equations (no kinematics: only the knob target moves; error ~1e-11 relative).
+static void gripTheta(const Eval* e, const aswCockpit* c, aswNum theta,
+                      aswNum gth[ASW_NGRIP], aswNum Gth[ASW_NGRIP * ASW_NDOF]) {
+  const aswNum ht = 1e-5;
+  Target tp, tm;
+  aswNum gp[ASW_NGRIP], gm[ASW_NGRIP], Gp[ASW_NGRIP * ASW_NDOF], Gm[ASW_NGRIP * ASW_NDOF];
+  makeTarget(c, theta + ht, &tp);
+  makeTarget(c, theta - ht, &tm);
+  aswk_grip(&e->k, &tp, gp, Gp);
+  aswk_grip(&e->k, &tm, gm, Gm);
+  for (int i = 0; i < ASW_NGRIP; i++) gth[i] = (gp[i] - gm[i]) / (2 * ht);
+  for (int i = 0; i < ASW_NGRIP * ASW_NDOF; i++) Gth[i] = (Gp[i] - Gm[i]) / (2 * ht);
+}
+
+// x = py + Z z with B z = -c (B symmetric positive definite, 2 x 2).
+static void nullSolve(const aswNullSpace* ns, const aswNum B[4], const aswNum py[ASW_NDOF],
+                      const aswNum cz[2], aswNum x[ASW_NDOF]) {
+  aswNum dt = B[0] * B[3] - B[1] * B[2];
+  aswNum z0 = -(B[3] * cz[0] - B[1] * cz[1]) / dt, z1 = -(-B[2] * cz[0] + B[0] * cz[1]) / dt;
+  for (int i = 0; i < ASW_NDOF; i++) x[i] = py[i] + ASWN_Z(ns, i, 0) * z0 + ASWN_Z(ns, i, 1) * z1;
+}
+
+// First and second theta-derivatives of the posture at the converged pose p (evaluation e0),
+// as body rates per unit theta-rate: V (CoM velocity), W (angular velocity), and A, dW, the
+// accelerations at unit theta-rate and zero theta-acceleration. Also the exact reduced
+// Hessian (Z and B in Pout, the layout of aswData.P). 0 if the minimum is degenerate.
+static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCockpit* c,
+                           aswNum theta, const aswPose* p, const Eval* e0, aswNum V[][3],
+                           aswNum W[][3], aswNum A[][3], aswNum dW[][3], aswNum* Pout,
+                           long* evals) {
+  aswNullSpace ns;
+  if (aswn_factor(&ns, e0->G) < 1e-10) return 0;
+  aswNum lam[ASW_NGRIP], F0[ASW_NDOF];
+  aswn_multipliers(&ns, e0->grad, lam);
+  lagGrad(e0, lam, F0);
+
+  // K Z by forward differences of F along Z (step hz: truncation ~hz, rounding ~1e-16 / hz).
+  const aswNum hz = 3e-8;
+  aswNum KZ[2][ASW_NDOF], B[4];
+  Eval ep;
+  for (int j = 0; j < 2; j++) {
+    aswPose pj = *p;
+    aswNum dz[ASW_NDOF], gl[ASW_NDOF];
+    for (int i = 0; i < ASW_NDOF; i++) dz[i] = hz * ASWN_Z(&ns, i, j);
+    aswk_step(&pj, dz);
+    Target tg;
+    makeTarget(c, theta, &tg);
+    evaluate(m, &tg, &pj, &ep, 1);
+    (*evals)++;
+    lagGrad(&ep, lam, gl);
+    for (int i = 0; i < ASW_NDOF; i++) KZ[j][i] = (gl[i] - F0[i]) / hz;
   }
-  return info.converged;
+  for (int r = 0; r < 2; r++) {
+    for (int j = 0; j < 2; j++) {
+      aswNum s = 0;
+      for (int i = 0; i < ASW_NDOF; i++) s += ASWN_Z(&ns, i, r) * KZ[j][i];
+      B[r * 2 + j] = s;
+    }
+  }
+  B[1] = B[2] = 0.5 * (B[1] + B[2]);
+  aswNum tr = B[0] + B[3], det = B[0] * B[3] - B[1] * B[2];
+  if (!(tr > 0 && det > 1e-12 * tr * tr)) return 0;  // not a strict minimum: no unique tangent
+  if (Pout) {
+    memcpy(Pout, ns.Z, sizeof(aswNum) * 2 * ASW_NDOF);
+    memcpy(Pout + 2 * ASW_NDOF, B, sizeof(B));
+  }
+
+  // Tangent: G x' = -g_th; Z^T (K x' + G_th^T lam) = 0.
+  aswNum gth[ASW_NGRIP], Gth[ASW_NGRIP * ASW_NDOF], py[ASW_NDOF], xd[ASW_NDOF], cz[2];
+  gripTheta(e0, c, theta, gth, Gth);
+  aswn_rangeStep(&ns, gth, py);
+  for (int r = 0; r < 2; r++) {
+    aswNum s = 0;
+    for (int i = 0; i < ASW_NDOF; i++) {
+      aswNum gl = 0;
+      for (int k = 0; k < ASW_NGRIP; k++) gl += Gth[k * ASW_NDOF + i] * lam[k];
+      s += KZ[r][i] * py[i] + ASWN_Z(&ns, i, r) * gl;
+    }
+    cz[r] = s;
+  }
+  nullSolve(&ns, B, py, cz, xd);
+
+  // F and g on the line x* (+) s x', theta + s, at s = +-h (h scaled so the pose moves by
+  // about deriv_step): central differences give K x' + G_th^T lam (hence lam'), and the second
+  // derivatives (error ~h^2 from truncation, ~1e-15 / h^2 from rounding).
+  aswNum xn = 0;
+  for (int i = 0; i < ASW_NDOF; i++) xn = fmax(xn, fabs(xd[i]));
+  const aswNum h = opt->deriv_step / fmax(1, xn);
+  Eval es[2];
+  aswNum Fs[2][ASW_NDOF];
+  for (int q = 0; q < 2; q++) {
+    const aswNum s = q == 0 ? h : -h;
+    aswPose ps = *p;
+    aswNum dx[ASW_NDOF];
+    for (int i = 0; i < ASW_NDOF; i++) dx[i] = s * xd[i];
+    aswk_step(&ps, dx);
+    Target tg;
+    makeTarget(c, theta + s, &tg);
+    evaluate(m, &tg, &ps, &es[q], 1);
+    (*evals)++;
+    lagGrad(&es[q], lam, Fs[q]);
+  }
+  aswNum D1[ASW_NDOF], lamd[ASW_NGRIP], Psi2[ASW_NDOF], g2[ASW_NGRIP];
+  for (int i = 0; i < ASW_NDOF; i++) D1[i] = (Fs[0][i] - Fs[1][i]) / (2 * h);
+  // G_B^T lam' = -(K x' + G_th^T lam)_B: aswn_multipliers solves G_B^T l = -v_B.
+  aswn_multipliers(&ns, D1, lamd);
+  for (int i = 0; i < ASW_NDOF; i++) {
+    aswNum gd = 0;  // (dG/ds)^T lam' along the line
+    for (int k = 0; k < ASW_NGRIP; k++) {
+      gd += (es[0].G[k * ASW_NDOF + i] - es[1].G[k * ASW_NDOF + i]) / (2 * h) * lamd[k];
+    }
+    Psi2[i] = (Fs[0][i] + Fs[1][i] - 2 * F0[i]) / (h * h) + 2 * gd;
+  }
+  for (int k = 0; k < ASW_NGRIP; k++) g2[k] = (es[0].g[k] + es[1].g[k] - 2 * e0->g[k]) / (h * h);
+  aswNum p2[ASW_NDOF], xdd[ASW_NDOF];
+  aswn_rangeStep(&ns, g2, p2);
+  for (int r = 0; r < 2; r++) {
+    aswNum s = 0;
+    for (int i = 0; i < ASW_NDOF; i++) s += KZ[r][i] * p2[i] + ASWN_Z(&ns, i, r) * Psi2[i];
+    cz[r] = s;
+  }
+  nullSolve(&ns, B, p2, cz, xdd);
+
+  // Body rates: J x' and J x'' plus the velocity-product part, the second derivative of the
+  // body motion along the line (for rotations w(s) = log(R(s) R(0)^T): d omega / ds = w''(0)).
+  aswNum J[ASW_NQ * ASW_NDOF];
+  aswk_jacobian(&e0->k, J);
+  for (int k = 0; k < ASW_NBODY; k++) {
+    aswNum w[2][3], Rrel[9];
+    for (int q = 0; q < 2; q++) {
+      aswu_mulMatMatT3(Rrel, es[q].k.b.R[k], e0->k.b.R[k]);
+      aswu_logRot(w[q], Rrel);
+    }
+    for (int i = 0; i < 3; i++) {
+      const aswNum* Jv = J + (6 * k + i) * ASW_NDOF;
+      const aswNum* Jw = J + (6 * k + 3 + i) * ASW_NDOF;
+      aswNum v = 0, om = 0, a = 0, dom = 0;
+      for (int j = 0; j < ASW_NDOF; j++) {
+        v += Jv[j] * xd[j];
+        om += Jw[j] * xd[j];
+        a += Jv[j] * xdd[j];
+        dom += Jw[j] * xdd[j];
+      }
+      V[k][i] = v;
+      W[k][i] = om;
+      A[k][i] = a + (es[0].k.b.pos[k][i] + es[1].k.b.pos[k][i] - 2 * e0->k.b.pos[k][i]) / (h * h);
+      dW[k][i] = dom + (w[0][i] + w[1][i]) / (h * h);
+    }
+  }
+  return 1;
 }
 
 aswStatus asw_solveFrame(const aswModel* m, aswData* d, const aswOption* opt,
                          const aswCockpit* c, aswNum theta, aswNum dtheta, aswNum ddtheta,
                          aswFrame* f) {
+  if (!m || !d || !c || !f) return ASW_ERR_INVALID;
   aswOption defopt;
-  if (!opt) {
-    asw_defaultOption(&defopt);
-    opt = &defopt;
-  }
-  // The differences below need every posture to 1e-12: solve the centre that tightly too.
-  aswOption tight = *opt;
-  tight.posture_tol = fmin(opt->posture_tol, 1e-12);
-  aswStatus st = asw_solvePosture(m, d, &tight, c, theta, f);
+  opt = optionsOrDefault(opt, &defopt);
+  Eval fin;
+  aswStatus st = solvePosture(m, d, opt, c, theta, f, &fin);
   if (st != ASW_OK) return st;
   f->dtheta = dtheta;
   f->ddtheta = ddtheta;
   if (f->status == ASW_FRAME_OUT_OF_REACH || f->status == ASW_FRAME_NO_CONVERGENCE) return ASW_OK;
 
-  // The posture depends on time only through the wheel angle: differentiate the solution path
-  // in theta by central differences (step h), then apply the chain rule with dtheta, ddtheta.
-  // Four neighbours at theta + s h, s = -2, -1, 1, 2, each started from the centre moved
-  // along the secant of the last two frames; five-point stencils then give the first and
-  // second theta-derivatives with O(h^4) truncation. The wider stencil matters for the second
-  // derivative: its rounding grows like (solver noise) / h^2 (docs/model.md §8).
-  const aswNum h = opt->deriv_step;
-  static const int off[4] = {-2, -1, 1, 2};
-  aswPose p0 = f->pose, pn[4];
-  aswNum sec[ASW_NDOF] = {0};
-  aswNum dth1 = d->prev_theta - d->prev2_theta;
-  int haveSec = d->warm >= 2 && fabs(dth1) > 1e-12;
-  if (haveSec) aswk_diff(sec, &d->prev, &d->prev2);
-  aswBodies bn[4];
-  for (int q = 0; q < 4; q++) {
-    pn[q] = p0;
-    if (fabs(off[q] * h) < 2 * fabs(dth1)) {
-      predictPose(d, theta + off[q] * h, &pn[q]);  // within the spacing of the history
-    } else if (haveSec) {
-      aswNum dx[ASW_NDOF];
-      for (int i = 0; i < ASW_NDOF; i++) dx[i] = sec[i] * off[q] * h / dth1;
-      aswk_step(&pn[q], dx);
-    }
-    const aswNum* Pc = d->haveP ? d->P : NULL;
-    if (!solveNear(m, opt, c, theta + off[q] * h, &pn[q], Pc, &d->evals)) {
-      // The predicted start can be worse than the centre itself (a kink in the history):
-      // retry from the centre with a fresh curvature before giving up.
-      pn[q] = p0;
-      if (!solveNear(m, opt, c, theta + off[q] * h, &pn[q], NULL, &d->evals)) {
-        f->status = ASW_FRAME_NO_CONVERGENCE;
-        return ASW_OK;
-      }
-    }
-    asw_bodiesFromPose(m, &pn[q], &bn[q]);
+  // The posture depends on time only through the wheel angle: theta-derivatives of the
+  // solution path, then the chain rule with dtheta and ddtheta.
+  aswNum V[ASW_NBODY][3], W[ASW_NBODY][3], A[ASW_NBODY][3], dW[ASW_NBODY][3];
+  aswNum Pex[ASW_NDOF * ASW_NDOF];
+  if (!pathDerivatives(m, opt, c, theta, &f->pose, &fin, V, W, A, dW, Pex, &d->evals)) {
+    f->status = ASW_FRAME_NO_CONVERGENCE;
+    return ASW_OK;
   }
+  // The exact reduced Hessian at this solution is the best curvature for the next frame.
+  memcpy(d->P, Pex, sizeof(Pex));
+  d->haveP = 1;
+  memcpy(d->Bred, Pex + 2 * ASW_NDOF, sizeof(d->Bred));
   for (int k = 0; k < ASW_NBODY; k++) {
-    // Rotation samples w(s) = log(R(s) R(0)^T): for R(s) = exp(a1 s + a2 s^2 + ...) R(0),
-    // omega = a1 = w'(0) and domega = 2 a2 = w''(0).
-    aswNum w[4][3], Rrel[9];
-    for (int q = 0; q < 4; q++) {
-      aswu_mulMatMatT3(Rrel, bn[q].R[k], f->bodies.R[k]);
-      aswu_logRot(w[q], Rrel);
-    }
     for (int i = 0; i < 3; i++) {
-      aswNum x0 = f->bodies.pos[k][i];
-      aswNum xm2 = bn[0].pos[k][i], xm1 = bn[1].pos[k][i], xp1 = bn[2].pos[k][i],
-             xp2 = bn[3].pos[k][i];
-      aswNum d1 = (8 * (xp1 - xm1) - (xp2 - xm2)) / (12 * h);
-      aswNum d2 = (-xp2 + 16 * xp1 - 30 * x0 + 16 * xm1 - xm2) / (12 * h * h);
-      f->vel[k][i] = d1 * dtheta;
-      f->acc[k][i] = d2 * dtheta * dtheta + d1 * ddtheta;
-      aswNum w1 = (8 * (w[2][i] - w[1][i]) - (w[3][i] - w[0][i])) / (12 * h);
-      aswNum w2 = (-w[3][i] + 16 * w[2][i] + 16 * w[1][i] - w[0][i]) / (12 * h * h);
-      f->omega[k][i] = w1 * dtheta;
-      f->domega[k][i] = w2 * dtheta * dtheta + w1 * ddtheta;
+      f->vel[k][i] = V[k][i] * dtheta;
+      f->acc[k][i] = A[k][i] * dtheta * dtheta + V[k][i] * ddtheta;
+      f->omega[k][i] = W[k][i] * dtheta;
+      f->domega[k][i] = dW[k][i] * dtheta * dtheta + W[k][i] * ddtheta;
     }
   }
   return ASW_OK;

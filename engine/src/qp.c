@@ -760,12 +760,18 @@ static void lpSolveBT(const lpWork* w, aswNum* v) {
 // Values of the basic variables: B x_B = b - N x_N.
 static void lpPrimal(lpWork* w) {
   aswNum v[LP_MAXM];
-  for (int i = 0; i < w->m; i++) {
-    aswNum s = w->b[i];
-    for (int j = 0; j < w->nv; j++) {
-      if (w->stat[j] != LP_BASIC && w->x[j] != 0) s -= lpCol(w, j, i) * w->x[j];
-    }
-    v[i] = s;
+  const int m = w->m, n = w->n;
+  for (int i = 0; i < m; i++)
+    v[i] = w->b[i];
+  for (int j = 0; j < n; j++) {
+    const aswNum xj = w->x[j];
+    if (w->stat[j] == LP_BASIC || xj == 0) continue;
+    for (int i = 0; i < m; i++)
+      v[i] -= w->A[i * n + j] * xj;
+  }
+  for (int i = 0; i < m; i++) {
+    const int j = n + i;  // artificial column i: sgn[i] e_i
+    if (w->stat[j] != LP_BASIC && w->x[j] != 0) v[i] -= w->sgn[i] * w->x[j];
   }
   lpSolveB(w, v);
   for (int r = 0; r < w->m; r++)
@@ -775,8 +781,9 @@ static void lpPrimal(lpWork* w) {
 // d_j = cost_j - y^T (column j).
 static aswNum lpReducedCost(const lpWork* w, int j) {
   aswNum dj = w->cost[j];
+  if (j >= w->n) return dj - w->y[j - w->n] * w->sgn[j - w->n];
   for (int i = 0; i < w->m; i++)
-    dj -= w->y[i] * lpCol(w, j, i);
+    dj -= w->y[i] * w->A[i * w->n + j];
   return dj;
 }
 
@@ -837,18 +844,22 @@ static int lpRatio(const lpWork* w, int q, aswNum sigma, const aswNum* alpha, in
 // iterations. *iters counts pivots and bound flips. A bound flip leaves the basis, the duals and
 // the reduced costs unchanged: then only x_B is updated, by -sigma theta alpha. Phase 1 stops as
 // soon as every artificial variable is within tol_p of zero.
-static aswSolveStatus lpIterate(lpWork* w, int* iters, int maxiter, int phase1) {
+// factored: the factorization and x_B are already those of the current basis.
+static aswSolveStatus lpIterate(lpWork* w, int* iters, int maxiter, int phase1, int factored) {
   int degen = 0, bland = 0, changed = 1;
   aswNum alpha[LP_MAXM], d[LP_MAXV];
   for (;;) {
     if (changed) {
-      if (lpFactor(w) != 0) return ASW_SOLVE_STALLED;
-      lpPrimal(w);
+      if (!factored) {
+        if (lpFactor(w) != 0) return ASW_SOLVE_STALLED;
+        lpPrimal(w);
+      }
+      factored = 0;
       for (int r = 0; r < w->m; r++)
         w->y[r] = w->cost[w->head[r]];
       lpSolveBT(w, w->y);
       for (int j = 0; j < w->nv; j++)
-        d[j] = (w->stat[j] == LP_BASIC) ? 0 : lpReducedCost(w, j);
+        d[j] = (w->stat[j] == LP_BASIC || !(w->up[j] > w->lo[j])) ? 0 : lpReducedCost(w, j);
     }
     if (phase1) {
       aswNum art = 0;
@@ -952,6 +963,49 @@ static aswStatus lpCheck(const aswNum* cost, const aswNum* A, const aswNum* b, c
 aswStatus aswu_lpSolve(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, const aswNum* cost,
                        const aswNum* A, const aswNum* b, const aswNum* l, const aswNum* u, int m,
                        int n, const aswLpOption* opt) {
+  return aswu_lpSolveWarm(x, y, d, info, NULL, cost, A, b, l, u, m, n, opt);
+}
+
+// Start phase 2 from a stored basis. 1 when the basis is usable here: same sizes, every head
+// structural, the basis matrix regular, and the basic values within their bounds (to tol_p);
+// 0 leaves w to be set up for a cold start.
+static int lpWarmStart(lpWork* w, const aswLpBasis* bs, const aswNum* cost) {
+  const int m = w->m, n = w->n;
+  if (!bs || !bs->valid || bs->m != m || bs->n != n) return 0;
+  int nbasic = 0;
+  for (int j = 0; j < n; j++) {
+    w->cost[j] = cost[j];
+    w->stat[j] = bs->stat[j];
+    if (bs->stat[j] == LP_BASIC) {
+      nbasic++;
+      w->x[j] = w->lo[j];
+    } else if (bs->stat[j] == LP_AT_UP) {
+      if (!isfinite(w->up[j])) return 0;
+      w->x[j] = w->up[j];
+    } else {
+      w->x[j] = w->lo[j];
+    }
+  }
+  if (nbasic != m) return 0;
+  for (int i = 0; i < m; i++) {
+    int j = n + i;
+    w->sgn[i] = 1, w->lo[j] = w->up[j] = w->x[j] = 0, w->stat[j] = LP_AT_LO, w->cost[j] = 0;
+    int h = bs->head[i];
+    if (h < 0 || h >= n || bs->stat[h] != LP_BASIC) return 0;
+    w->head[i] = h;
+  }
+  if (lpFactor(w) != 0) return 0;
+  lpPrimal(w);
+  for (int r = 0; r < m; r++) {
+    int j = w->head[r];
+    if (!(w->x[j] >= w->lo[j] - w->tol_p && w->x[j] <= w->up[j] + w->tol_p)) return 0;
+  }
+  return 1;
+}
+
+aswStatus aswu_lpSolveWarm(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpBasis* basis,
+                           const aswNum* cost, const aswNum* A, const aswNum* b, const aswNum* l,
+                           const aswNum* u, int m, int n, const aswLpOption* opt) {
   aswStatus st = lpCheck(cost, A, b, l, u, m, n);
   if (st != ASW_OK) return st;
   if (!x) return ASW_ERR_INVALID;
@@ -973,23 +1027,32 @@ aswStatus aswu_lpSolve(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, const a
   w.pivot_tol = opt->pivot_tol;
   w.bland_after = opt->bland_after;
 
-  // Start: every structural column at its lower bound, artificials absorb the residual.
-  for (int j = 0; j < n; j++) {
-    w.lo[j] = l[j], w.up[j] = u[j], w.x[j] = l[j], w.stat[j] = LP_AT_LO, w.cost[j] = 0;
+  for (int j = 0; j < n; j++)
+    w.lo[j] = l[j], w.up[j] = u[j];
+  int iters = 0, iters1 = 0, warm = lpWarmStart(&w, basis, cost);
+  aswSolveStatus status;
+  if (warm) {
+    // The stored basis is primal feasible for this problem: phase 2 from it (after a small
+    // change of A and b it is usually still optimal, or one or two pivots away).
+    status = lpIterate(&w, &iters, opt->maxiter, 0, 1);
+  } else {
+    // Start: every structural column at its lower bound, artificials absorb the residual.
+    for (int j = 0; j < n; j++)
+      w.x[j] = l[j], w.stat[j] = LP_AT_LO, w.cost[j] = 0;
+    for (int i = 0; i < m; i++) {
+      aswNum ri = b[i] - dot(A + i * n, l, n);
+      w.sgn[i] = (ri >= 0) ? 1.0 : -1.0;
+      int j = n + i;
+      w.lo[j] = 0, w.up[j] = HUGE_VAL, w.x[j] = fabs(ri), w.stat[j] = LP_BASIC, w.cost[j] = 1;
+      w.head[i] = j;
+    }
+    // Phase 1: minimize the sum of the artificials.
+    status = lpIterate(&w, &iters, opt->maxiter, 1, 0);
+    iters1 = iters;
   }
-  for (int i = 0; i < m; i++) {
-    aswNum ri = b[i] - dot(A + i * n, l, n);
-    w.sgn[i] = (ri >= 0) ? 1.0 : -1.0;
-    int j = n + i;
-    w.lo[j] = 0, w.up[j] = HUGE_VAL, w.x[j] = fabs(ri), w.stat[j] = LP_BASIC, w.cost[j] = 1;
-    w.head[i] = j;
-  }
-
-  // Phase 1: minimize the sum of the artificials.
-  int iters = 0;
-  aswSolveStatus status = lpIterate(&w, &iters, opt->maxiter, 1);
-  const int iters1 = iters;
-  if (status == ASW_SOLVE_OPTIMAL) {
+  if (warm) {
+    // Phase 2 already ran.
+  } else if (status == ASW_SOLVE_OPTIMAL) {
     aswNum amaxart = 0;
     for (int i = 0; i < m; i++)
       amaxart = maxd(amaxart, fabs(w.x[n + i]));
@@ -1006,10 +1069,21 @@ aswStatus aswu_lpSolve(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, const a
         w.cost[j] = 0, w.lo[j] = 0, w.up[j] = 0;
         if (w.stat[j] != LP_BASIC) w.x[j] = 0, w.stat[j] = LP_AT_LO;
       }
-      status = lpIterate(&w, &iters, opt->maxiter, 0);
+      status = lpIterate(&w, &iters, opt->maxiter, 0, 0);
     }
   }
 
+  if (basis) {
+    // Keep the final basis for the next, nearby, problem when it is optimal and structural.
+    basis->valid = status == ASW_SOLVE_OPTIMAL;
+    basis->m = m, basis->n = n;
+    for (int i = 0; i < m; i++) {
+      basis->head[i] = w.head[i];
+      if (w.head[i] >= n) basis->valid = 0;
+    }
+    for (int j = 0; j < n; j++)
+      basis->stat[j] = w.stat[j];
+  }
   memcpy(x, w.x, sizeof(aswNum) * (size_t)n);
   if (y) memcpy(y, w.y, sizeof(aswNum) * (size_t)m);
   if (d) {
@@ -1021,6 +1095,7 @@ aswStatus aswu_lpSolve(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, const a
     info->status = status;
     info->iterations = iters;
     info->iterations_phase1 = iters1;
+    info->warm = warm;
     info->objective = dot(cost, x, n);
     for (int i = 0; i < m; i++) {
       info->infeasibility = maxd(info->infeasibility, fabs(dot(A + i * n, x, n) - b[i]));
@@ -1040,11 +1115,11 @@ static aswNum rowScale(const aswNum* W, int j, int n, const aswNum* extra, int n
   return s > 0 ? s : 1.0;
 }
 
-aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, const aswNum* W, const aswNum* b,
-                      int n, int k, const aswQpOption* opt) {
+aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, aswLpBasis* basis,
+                      const aswNum* W, const aswNum* b, int n, int k, const aswQpOption* opt) {
   aswStatus st = checkProblem(W, b, 1.0, n, k);
   if (st != ASW_OK) return st;
-  if (!a || !info) return ASW_ERR_INVALID;
+  if (!info) return ASW_ERR_INVALID;
   aswQpOption defopt;
   if (!opt) {
     aswu_qpDefaultOption(&defopt);
@@ -1053,7 +1128,7 @@ aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, const aswNum* 
   memset(info, 0, sizeof(*info));
   info->qp_status = ASW_SOLVE_OPTIMAL;
   const aswNum bmax = normInf(b, k), wscale = rowAbsMax(W, n, k);
-  memset(a, 0, sizeof(aswNum) * (size_t)n);
+  if (a) memset(a, 0, sizeof(aswNum) * (size_t)n);
   if (bmax == 0) {
     info->status = ASW_SOLVE_OPTIMAL;
     return ASW_OK;
@@ -1077,7 +1152,7 @@ aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, const aswNum* 
     cost[i] = 0, l[i] = 0, u[i] = 1;
   cost[n] = -1, l[n] = 0, u[n] = HUGE_VAL;
   aswLpInfo li;
-  aswu_lpSolve(x, NULL, NULL, &li, cost, Alp, rhs, l, u, k, nc, &opt->lp);
+  aswu_lpSolveWarm(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp);
   info->lp_iterations = li.iterations;
   if (li.status != ASW_SOLVE_OPTIMAL) {
     // The LP is feasible (u = 0, t = 0) and bounded (b != 0): anything else is trouble.
@@ -1094,6 +1169,7 @@ aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, const aswNum* 
   const aswNum sdem = bmax / t;
   info->status = ASW_SOLVE_OPTIMAL;
   info->demand = sdem;
+  if (!a) return ASW_OK;  // the demand only
 
   // (S11) secondary criterion: least sum of squares among the activations of demand s*.
   const aswNum cq = sdem * (1 + opt->demand_slack);
@@ -1120,9 +1196,9 @@ aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, const aswNum* 
   return ASW_OK;
 }
 
-aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, const aswNum* W,
-                        const aswNum* b, const aswNum* g, int n, int k, int T_nonneg,
-                        const aswQpOption* opt) {
+aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis* basis,
+                        const aswNum* W, const aswNum* b, const aswNum* g, int n, int k,
+                        int T_nonneg, const aswQpOption* opt) {
   aswStatus st = checkProblem(W, b, 1.0, n, k);
   if (st != ASW_OK) return st;
   if (!T || !a || !g) return ASW_ERR_INVALID;
@@ -1149,7 +1225,7 @@ aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, const aswNu
   cost[n] = -1, l[n] = 0, u[n] = HUGE_VAL;
   if (!T_nonneg) cost[n + 1] = 1, l[n + 1] = 0, u[n + 1] = HUGE_VAL;
   aswLpInfo li;
-  aswu_lpSolve(x, NULL, NULL, &li, cost, Alp, rhs, l, u, k, nc, &opt->lp);
+  aswu_lpSolveWarm(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp);
   *T = 0;
   memset(a, 0, sizeof(aswNum) * (size_t)n);
   if (li.status == ASW_SOLVE_OPTIMAL) {

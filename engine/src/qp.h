@@ -145,7 +145,17 @@ typedef struct aswLpInfo_ {
   int iterations_phase1;
   aswNum objective;      // cost.x of the returned x
   aswNum infeasibility;  // max_i |(A x - b)_i| of the returned x
+  int warm;              // 1: phase 2 started from the given basis (no phase 1)
 } aswLpInfo;
+
+// A simplex basis kept between nearby problems of the same size (aswu_lpSolveWarm): the basic
+// column of each row and the state of every column (0 basic, 1 at its lower bound, 2 at its
+// upper bound). valid = 0 (a zeroed struct) means none.
+typedef struct aswLpBasis_ {
+  int valid, m, n;
+  int head[ASW_LP_MAXM];
+  signed char stat[ASW_LP_MAXN];
+} aswLpBasis;
 
 // Two-phase bounded-variable primal simplex (artificial variables in phase 1) with Dantzig
 // pricing, a minimum-ratio test that breaks ties by the largest pivot, and Bland's rule after
@@ -161,6 +171,15 @@ typedef struct aswLpInfo_ {
 aswStatus aswu_lpSolve(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, const aswNum* cost,
                        const aswNum* A, const aswNum* b, const aswNum* l, const aswNum* u, int m,
                        int n, const aswLpOption* opt);
+
+// The same LP started from a stored basis. basis in/out, nullable: in, a basis of an earlier
+// problem of the same size (ignored when it is not valid here: not regular, or not primal
+// feasible for this A, b, l, u; the solve then starts cold); out, the final basis, valid when
+// the outcome is OPTIMAL. The optimum is the same as from a cold start; with several optimal
+// vertices the one returned may differ.
+aswStatus aswu_lpSolveWarm(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpBasis* basis,
+                           const aswNum* cost, const aswNum* A, const aswNum* b, const aswNum* l,
+                           const aswNum* u, int m, int n, const aswLpOption* opt);
 
 //------------------------------------------------------------------------------------------------
 // Muscle demand (S10): s* = min s s.t. W a = b, 0 <= a_i <= s (the min/max criterion).
@@ -180,12 +199,14 @@ typedef struct aswDemandInfo_ {
 // The activations returned are, among those of demand s*, the ones of least sum of squares:
 // the QP of aswu_qpSolve with ceiling s* (1 + opt->demand_slack) (S11); if that QP does not
 // converge, a = u* / t* and info->qp_status says why.
-//   a    out, n: activations, max_i a_i <= s* (1 + demand_slack).
+//   a    out, n, nullable: activations, max_i a_i <= s* (1 + demand_slack). NULL: only s*
+//        (no secondary QP; ceiling, nceiling and residual stay 0).
 //   nu   in/out, k, nullable: warm start of the secondary QP (as in aswu_qpSolve).
 //   info out (required: it carries s*). b = 0 gives s* = 0, a = 0, ceiling = 0. A load
 //   outside the cone of W (t* <= unbal_tol ...) gives UNBALANCEABLE, demand 0, a = 0.
-aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, const aswNum* W, const aswNum* b,
-                      int n, int k, const aswQpOption* opt);
+//   basis in/out, nullable: the LP's basis, kept from one frame to the next (aswu_lpSolveWarm).
+aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, aswLpBasis* basis,
+                      const aswNum* W, const aswNum* b, int n, int k, const aswQpOption* opt);
 
 //------------------------------------------------------------------------------------------------
 // Capacity LP (S8): max T s.t. W a + T g = b, 0 <= a <= 1; T free or T >= 0.
@@ -201,9 +222,10 @@ typedef struct aswCapacityInfo_ {
 //   T    out: the largest multiple of g [units of b / units of g]; 0 unless OPTIMAL.
 //   a    out, n: activations at the optimum, in [0, 1]; 0 unless OPTIMAL.
 //   info out, nullable. g: k entries. T_nonneg: 1 restricts T >= 0, 0 leaves T free.
+//   basis in/out, nullable: the LP's basis, kept from one frame to the next.
 //   opt  nullable.
-aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, const aswNum* W,
-                        const aswNum* b, const aswNum* g, int n, int k, int T_nonneg,
-                        const aswQpOption* opt);
+aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis* basis,
+                        const aswNum* W, const aswNum* b, const aswNum* g, int n, int k,
+                        int T_nonneg, const aswQpOption* opt);
 
 #endif  // ASW_QP_H

@@ -1,7 +1,9 @@
-// bench_pipeline.c: the whole single-case pipeline per frame along the default turn on the
-// paper model (engine/models/paper.yaml): posture with velocities and accelerations
-// (asw_solveFrame), then inverse dynamics, activations, demand, capacity and reactions
-// (asw_solveLoads). One thread, warm; median and percentiles over repeated turns.
+// bench_pipeline.c: the whole single-case pipeline per frame along the default turn: posture
+// with velocities and accelerations (asw_solveFrame), then inverse dynamics, activations,
+// demand, capacity and reactions (asw_solveLoads). One thread, warm; median and percentiles
+// over repeated turns. Two settings: the paper model against 0.5 N m (over capacity on most
+// frames, where the demand's own activations are computed too) and the corrected design
+// model against the 1 N m of the shipped design studies.
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,10 +31,10 @@ static void report(const char* name, double* t, int n) {
          1e6 * t[n / 10], 1e6 * t[(9 * n) / 10], 1e6 * t[(99 * n) / 100]);
 }
 
-void bench_pipeline(void) {
+static void run(const char* model, double torque) {
   aswModel m;
   aswError err;
-  if (asw_loadModel(&m, "engine/models/paper.yaml", &err) != ASW_OK) {
+  if (asw_loadModel(&m, model, &err) != ASW_OK) {
     printf("bench_pipeline: %s\n", err.msg);
     return;
   }
@@ -43,7 +45,7 @@ void bench_pipeline(void) {
   aswSteering st;
   memset(&st, 0, sizeof(st));
   st.mode = ASW_KNOB_TORQUE;
-  st.torque = 0.5;
+  st.torque = torque;
   aswProfile pr;
   asw_profileMinJerk(&pr, 0, M_PI, 8);
   aswData* d = asw_makeData(&m);
@@ -61,7 +63,7 @@ void bench_pipeline(void) {
   lite = lo;
   lite.reactions = 0;
   lite.capacity = 0;
-  int k = 0;
+  int k = 0, over = 0;
   for (int r = 0; r < REPS; r++) {
     asw_resetData(d);
     for (int i = 0; i < NF; i++) {
@@ -78,6 +80,7 @@ void bench_pipeline(void) {
       asw_solveLoads(&m, d, &lite, &c, &st, &g);
       double t3 = nowSec();
       if (i == 0) continue;  // the cold start is not a per-frame cost
+      over += f.status == ASW_FRAME_OVER_CAPACITY;
       tp[k] = t1 - t0;
       tl[k] = t2 - t1;
       tall[k] = t2 - t0;
@@ -85,12 +88,19 @@ void bench_pipeline(void) {
       k++;
     }
   }
-  printf("Whole pipeline per frame, default turn (801 frames x %d), paper model, 0.5 N m torque,\n"
-         "one core, warm:\n", REPS);
+  printf("Whole pipeline per frame, default turn (801 frames x %d), %s, %.1f N m torque,\n"
+         "one core, warm; over capacity on %.0f%% of the frames:\n",
+         REPS, model, torque, 100.0 * over / k);
   report("posture + velocities (asw_solveFrame)", tp, k);
   report("loads: dynamics, QP, demand, capacity, reactions", tl, k);
   report("loads without capacity and reactions", tlite, k);
   report("whole pipeline (frame + loads)", tall, k);
   free(tp);
   asw_freeData(d);
+}
+
+void bench_pipeline(void) {
+  run("engine/models/paper.yaml", 0.5);
+  printf("\n");
+  run("engine/models/corrected.yaml", 1.0);
 }

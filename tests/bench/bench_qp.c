@@ -214,7 +214,7 @@ static double benchKind(const BenchProb* P, int kind, int reps, int nprob, doubl
           acc += slsqpSolve(&P[p], a);
           break;
         case kDemand:
-          aswu_demand(a, NULL, &di, P[p].W, P[p].b, kN, kK, NULL);
+          aswu_demand(a, NULL, &di, NULL, P[p].W, P[p].b, kN, kK, NULL);
           acc += di.demand;
           break;
         case kLpOnly:

@@ -865,7 +865,7 @@ Test(qp, api_errors) {
   cr_assert_eq(aswu_lpSolve(x, NULL, NULL, NULL, cst, A, b, l, u, 9, 2, NULL), ASW_ERR_RANGE);
   l[0] = -HUGE_VAL;
   cr_assert_eq(aswu_lpSolve(x, NULL, NULL, NULL, cst, A, b, l, u, 1, 2, NULL), ASW_ERR_INVALID);
-  cr_assert_eq(aswu_demand(a, NULL, NULL, W, b, 3, 2, NULL), ASW_ERR_INVALID);
+  cr_assert_eq(aswu_demand(a, NULL, NULL, NULL, W, b, 3, 2, NULL), ASW_ERR_INVALID);
   cr_assert_str_eq(aswu_solveStatusName(ASW_SOLVE_INFEASIBLE),
                    "infeasible: the load is outside the muscles' reach");
   cr_assert_str_eq(aswu_solveStatusName((aswSolveStatus)42), "unknown solver status");
@@ -1021,6 +1021,142 @@ Test(qp, lp_random_vs_glpk, .timeout = 300) {
             nunb);
 }
 
+// Warm starts: sequences of nearby LPs (A, b and the feasible point moved by 1e-4 .. 3e-2
+// relative per step), each solved from the previous basis and from scratch. The optimum must be
+// the same; the warm start must be taken whenever the old basis is still primal feasible, and
+// refused (falling back to a cold start) for a stale or malformed basis.
+static void perturbLp(Rng* r, Lp* lp, double* x0, double eps) {
+  const int m = lp->m, n = lp->n;
+  for (int j = 0; j < n; j++) {
+    for (int i = 0; i < m; i++)
+      if (lp->A[i * n + j] != 0) lp->A[i * n + j] *= 1 + eps * rngRange(r, -1, 1);
+    const double hi = isfinite(lp->u[j]) ? lp->u[j] : lp->l[j] + 3;
+    x0[j] = fmin(hi, fmax(lp->l[j], x0[j] + eps * rngRange(r, -1, 1)));
+  }
+  for (int i = 0; i < m; i++) {
+    double s = 0;
+    for (int j = 0; j < n; j++)
+      s += lp->A[i * n + j] * x0[j];
+    lp->b[i] = s;
+  }
+}
+
+Test(qp, lp_warm_start, .timeout = 300) {
+  Rng rng = {2718};
+  int nsolve = 0, nwarm = 0, itw = 0, itc = 0;
+  double dobj = 0, kkt = 0;
+  for (int t = 0; t < 150; t++) {
+    Lp lp;
+    genLp(&rng, &lp, 0);
+    double x0[ASW_LP_MAXN];
+    for (int j = 0; j < lp.n; j++)
+      x0[j] = lp.l[j];
+    perturbLp(&rng, &lp, x0, 0);
+    aswLpBasis basis;
+    memset(&basis, 0, sizeof(basis));
+    const double eps = t % 3 == 0 ? 1e-4 : (t % 3 == 1 ? 3e-3 : 3e-2);
+    for (int step = 0; step < 12; step++) {
+      double xw[ASW_LP_MAXN], yw[ASW_LP_MAXM], xc[ASW_LP_MAXN];
+      aswLpInfo iw, ic;
+      cr_assert_eq(aswu_lpSolveWarm(xw, yw, NULL, &iw, &basis, lp.c, lp.A, lp.b, lp.l, lp.u, lp.m,
+                                    lp.n, NULL),
+                   ASW_OK);
+      cr_assert_eq(aswu_lpSolve(xc, NULL, NULL, &ic, lp.c, lp.A, lp.b, lp.l, lp.u, lp.m, lp.n,
+                                NULL),
+                   ASW_OK);
+      cr_assert_eq(iw.status, ic.status, "LP %d step %d: warm %s, cold %s", t, step,
+                   aswu_solveStatusName(iw.status), aswu_solveStatusName(ic.status));
+      cr_assert_eq(step == 0 ? 0 : iw.warm, iw.warm);
+      if (step == 0) cr_assert_eq(iw.warm, 0, "no basis yet: must start cold");
+      if (ic.status == ASW_SOLVE_OPTIMAL) {
+        double rel = fabs(iw.objective - ic.objective) / fmax(1, fabs(ic.objective)), gap;
+        double kk = lpKkt(&lp, xw, yw, &gap);
+        dobj = fmax(dobj, rel);
+        kkt = fmax(kkt, fmax(kk, gap));
+        cr_assert(rel <= 1e-9 && kk <= 1e-9 && gap <= 1e-9,
+                  "LP %d step %d (warm %d): objective %.17g vs cold %.17g, KKT %.3g, gap %.3g", t,
+                  step, iw.warm, iw.objective, ic.objective, kk, gap);
+        cr_assert(basis.valid, "LP %d step %d: an optimal solve keeps its basis", t, step);
+      }
+      if (step > 0) {
+        nsolve++;
+        nwarm += iw.warm;
+        itw += iw.iterations;
+        itc += ic.iterations;
+      }
+      perturbLp(&rng, &lp, x0, eps);
+    }
+    // A stale basis of another size, and a malformed one, are refused: cold start, same optimum.
+    aswLpBasis bad = basis;
+    bad.n = lp.n + 1;
+    double x1[ASW_LP_MAXN], x2[ASW_LP_MAXN];
+    aswLpInfo i1, i2;
+    aswu_lpSolveWarm(x1, NULL, NULL, &i1, &bad, lp.c, lp.A, lp.b, lp.l, lp.u, lp.m, lp.n, NULL);
+    cr_assert_eq(i1.warm, 0);
+    bad = basis;
+    bad.head[0] = bad.m > 1 ? bad.head[1] : -1;  // a column twice (or none)
+    aswu_lpSolveWarm(x2, NULL, NULL, &i2, &bad, lp.c, lp.A, lp.b, lp.l, lp.u, lp.m, lp.n, NULL);
+    cr_assert_eq(i2.warm, 0);
+    cr_assert_eq(i1.status, i2.status);
+    if (i1.status == ASW_SOLVE_OPTIMAL) cr_assert(fabs(i1.objective - i2.objective) <= 1e-9);
+  }
+  report(
+      "lp warm start: %d re-solves of perturbed LPs, %d from the previous basis; objective "
+      "equal to the cold solve's to %.2e, KKT/gap %.2e; iterations %.2f warm vs %.2f cold on "
+      "average",
+      nsolve, nwarm, dobj, kkt, (double)itw / nsolve, (double)itc / nsolve);
+  cr_assert(nwarm >= nsolve / 2, "the warm start was taken only %d times of %d", nwarm, nsolve);
+  cr_assert(itw < itc, "warm starts saved no iterations (%d vs %d)", itw, itc);
+}
+
+// The demand and the capacity along a sequence of nearby problems, with the bases kept: the
+// same values as from scratch.
+Test(qp, demand_capacity_warm) {
+  Rng rng = {4242};
+  double dd = 0, dT = 0;
+  int warmIters = 0, coldIters = 0;
+  for (int t = 0; t < 40; t++) {
+    Prob p;
+    genProblem(&rng, &p, 24, 2 + t % 2, 1.0);
+    double g[ASW_QP_MAXK] = {0.3, -1.0, 0.5};
+    aswLpBasis bd, bc;
+    memset(&bd, 0, sizeof(bd));
+    memset(&bc, 0, sizeof(bc));
+    for (int step = 0; step < 20; step++) {
+      aswDemandInfo d1, d2;
+      cr_assert_eq(aswu_demand(NULL, NULL, &d1, &bd, p.W, p.b, p.n, p.k, NULL), ASW_OK);
+      double a[ASW_QP_MAXN], T1, T2;
+      cr_assert_eq(aswu_demand(a, NULL, &d2, NULL, p.W, p.b, p.n, p.k, NULL), ASW_OK);
+      cr_assert_eq(d1.status, d2.status);
+      dd = fmax(dd, fabs(d1.demand - d2.demand) / fmax(1e-300, d2.demand));
+      cr_assert(fabs(d1.demand - d2.demand) <= 1e-9 * d2.demand, "case %d step %d: %.17g vs %.17g",
+                t, step, d1.demand, d2.demand);
+      cr_assert_eq(d1.nceiling, 0, "no activations asked: no ceiling set");
+      aswCapacityInfo c1, c2;
+      aswu_capacity(&T1, a, &c1, &bc, p.W, p.b, g, p.n, p.k, 0, NULL);
+      aswu_capacity(&T2, a, &c2, NULL, p.W, p.b, g, p.n, p.k, 0, NULL);
+      cr_assert_eq(c1.status, c2.status);
+      if (c2.status == ASW_SOLVE_OPTIMAL) {
+        dT = fmax(dT, fabs(T1 - T2) / fmax(1, fabs(T2)));
+        cr_assert(fabs(T1 - T2) <= 1e-9 * fmax(1, fabs(T2)), "case %d step %d: T %.17g vs %.17g",
+                  t, step, T1, T2);
+      }
+      if (step > 0) warmIters += d1.lp_iterations + c1.iterations;
+      if (step > 0) coldIters += d2.lp_iterations + c2.iterations;
+      // The next frame: W and the load move a little.
+      for (int i = 0; i < p.n * p.k; i++)
+        p.W[i] *= 1 + 2e-3 * rngRange(&rng, -1, 1);
+      for (int i = 0; i < p.n; i++)
+        p.atrue[i] = fmin(1, fmax(0, p.atrue[i] + 0.01 * rngRange(&rng, -1, 1)));
+      mulW(p.b, p.W, p.atrue, p.n, p.k);
+    }
+  }
+  report("demand and capacity with kept bases: max relative difference from scratch %.2e / %.2e; "
+         "%d LP iterations warm against %d cold over 760 re-solves of each",
+         dd, dT, warmIters, coldIters);
+  cr_assert(warmIters < coldIters / 2);
+}
+
 // Degenerate LPs that cycle under Dantzig's rule without an anti-cycling device, and a
 // heavily degenerate random family (all x0 at bounds, b = A x0 with b = 0 rows).
 Test(qp, lp_degenerate) {
@@ -1100,7 +1236,7 @@ Test(qp, demand_vs_bisection_and_glpk, .timeout = 300) {
       amax = fmax(amax, p.atrue[i]);
     double a[ASW_QP_MAXN], nu[ASW_QP_MAXK] = {0};
     aswDemandInfo info;
-    cr_assert_eq(aswu_demand(a, nu, &info, p.W, p.b, p.n, p.k, NULL), ASW_OK);
+    cr_assert_eq(aswu_demand(a, nu, &info, NULL, p.W, p.b, p.n, p.k, NULL), ASW_OK);
     cr_assert_eq(info.status, ASW_SOLVE_OPTIMAL, "problem %d: %s", t,
                  aswu_solveStatusName(info.status));
     cr_assert_eq(info.qp_status, ASW_SOLVE_OPTIMAL, "problem %d: secondary QP %s", t,
@@ -1152,7 +1288,7 @@ Test(qp, demand_vs_bisection_and_glpk, .timeout = 300) {
     for (int j = 0; j < k; j++)
       p.b[j] *= 2;
     aswDemandInfo info2;
-    aswu_demand(a, NULL, &info2, p.W, p.b, n, k, NULL);
+    aswu_demand(a, NULL, &info2, NULL, p.W, p.b, n, k, NULL);
     rel = fabs(info2.demand - 2 * s) / (2 * s);
     dscale = fmax(dscale, rel);
     cr_assert(rel <= 1e-12, "problem %d: demand(2b) = %.17g, 2 demand(b) = %.17g", t, info2.demand,
@@ -1174,7 +1310,7 @@ Test(qp, demand_edge_cases) {
   aswDemandInfo info;
   // b = 0.
   double b0[3] = {0, 0, 0};
-  aswu_demand(a, nu, &info, p.W, b0, p.n, p.k, NULL);
+  aswu_demand(a, nu, &info, NULL, p.W, b0, p.n, p.k, NULL);
   cr_assert_eq(info.status, ASW_SOLVE_OPTIMAL);
   cr_assert(info.demand == 0 && info.ceiling == 0 && info.nceiling == 0);
   for (int i = 0; i < p.n; i++)
@@ -1186,7 +1322,7 @@ Test(qp, demand_edge_cases) {
     for (int i = 0; i < p.n; i++)
       p.W[i] = fabs(p.W[i]);
     p.b[0] = -rngRange(&rng, 1e-3, 10);
-    aswu_demand(a, nu, &info, p.W, p.b, p.n, p.k, NULL);
+    aswu_demand(a, nu, &info, NULL, p.W, p.b, p.n, p.k, NULL);
     cr_assert_eq(info.status, ASW_SOLVE_UNBALANCEABLE, "case %d: %s", t,
                  aswu_solveStatusName(info.status));
     cr_assert(info.demand == 0 && isfinite(info.residual));
@@ -1197,13 +1333,13 @@ Test(qp, demand_edge_cases) {
   }
   // W = 0, b != 0.
   double Z[3 * 24] = {0}, b1[3] = {0, 1, 0};
-  aswu_demand(a, nu, &info, Z, b1, 24, 3, NULL);
+  aswu_demand(a, nu, &info, NULL, Z, b1, 24, 3, NULL);
   cr_assert_eq(info.status, ASW_SOLVE_UNBALANCEABLE);
   // b on the cone's boundary direction but inside it: a single muscle (column 5) times 0.37.
   genProblem(&rng, &p, 24, 3, 1.0);
   for (int j = 0; j < 3; j++)
     p.b[j] = 0.37 * p.W[j * 24 + 5];
-  aswu_demand(a, nu, &info, p.W, p.b, 24, 3, NULL);
+  aswu_demand(a, nu, &info, NULL, p.W, p.b, 24, 3, NULL);
   cr_assert_eq(info.status, ASW_SOLVE_OPTIMAL);
   cr_assert(info.demand <= 0.37 * (1 + 1e-12));
   report(
@@ -1237,7 +1373,7 @@ Test(qp, capacity_vs_glpk) {
     }
     double T, a[ASW_QP_MAXN];
     aswCapacityInfo info;
-    cr_assert_eq(aswu_capacity(&T, a, &info, p.W, p.b, g, n, k, nonneg, NULL), ASW_OK);
+    cr_assert_eq(aswu_capacity(&T, a, &info, NULL, p.W, p.b, g, n, k, nonneg, NULL), ASW_OK);
     // GLPK: min -T.
     double A[ASW_QP_MAXK * (ASW_QP_MAXN + 1)], cst[ASW_QP_MAXN + 1] = {0}, l[ASW_QP_MAXN + 1];
     double u[ASW_QP_MAXN + 1], xg[ASW_QP_MAXN + 1], og;
@@ -1474,8 +1610,8 @@ Test(qp, poisoned_memory) {
     cr_assert(nanTail(a, n, ASW_QP_MAXN));
     // Demand.
     aswDemandInfo d1, d2;
-    aswu_demand(ac, NULL, &d1, p.W, p.b, n, k, NULL);
-    aswu_demand(a, NULL, &d2, W, b, n, k, NULL);
+    aswu_demand(ac, NULL, &d1, NULL, p.W, p.b, n, k, NULL);
+    aswu_demand(a, NULL, &d2, NULL, W, b, n, k, NULL);
     cr_assert(memcmp(a, ac, sizeof(double) * (size_t)n) == 0 && d1.demand == d2.demand &&
                   d1.ceiling == d2.ceiling,
               "demand %d: poisoned result", t);
@@ -1485,8 +1621,8 @@ Test(qp, poisoned_memory) {
     aswCapacityInfo c1, c2;
     double gc[ASW_QP_MAXK];
     memcpy(gc, g, sizeof(gc));
-    aswu_capacity(&T1, ac, &c1, p.W, p.b, gc, n, k, t % 2, NULL);
-    aswu_capacity(&T2, a, &c2, W, b, g, n, k, t % 2, NULL);
+    aswu_capacity(&T1, ac, &c1, NULL, p.W, p.b, gc, n, k, t % 2, NULL);
+    aswu_capacity(&T2, a, &c2, NULL, W, b, g, n, k, t % 2, NULL);
     cr_assert(memcmp(a, ac, sizeof(double) * (size_t)n) == 0 && T1 == T2,
               "capacity %d: poisoned result", t);
     cr_assert(nanTail(a, n, ASW_QP_MAXN));
