@@ -232,3 +232,158 @@ aswStatus aswg_rimMesh(aswgMesh** out, const aswCockpit* c, double tube, aswErro
   const double axis[3] = {-cos(c->tilt), 0, sin(c->tilt)};
   return aswg_meshTorus(out, c->center, axis, c->radius, tube, ASWG_RIM_NU, ASWG_RIM_NV, err);
 }
+
+//------------------------------------------------------------------------------------------------
+// The rim as an exact torus.
+
+aswStatus aswg_rimTorus(aswgTorus* t, const aswCockpit* c, double tube, aswError* err) {
+  if (!t || !c) return fail(err, ASW_ERR_INVALID, "aswg_rimTorus: error: NULL argument");
+  if (!isfinite(c->radius) || !isfinite(c->tilt) || !isfinite(tube) || !isfinite(c->center[0]) ||
+      !isfinite(c->center[1]) || !isfinite(c->center[2])) {
+    return fail(err, ASW_ERR_INVALID, "aswg_rimTorus: error: non-finite wheel geometry");
+  }
+  if (!(tube > 0 && tube < c->radius)) {
+    return fail(err, ASW_ERR_INVALID,
+                "aswg_rimTorus: error: rim tube radius %g mm must be > 0 and below the rim "
+                "radius %g mm",
+                tube * 1e3, c->radius * 1e3);
+  }
+  for (int i = 0; i < 3; i++)
+    t->center[i] = c->center[i];
+  // docs/cockpit.md: the wheel axis n = (-cos tilt, 0, sin tilt), as aswg_rimMesh.
+  t->axis[0] = -cos(c->tilt);
+  t->axis[1] = 0;
+  t->axis[2] = sin(c->tilt);
+  t->R = c->radius;
+  t->r = tube;
+  return ASW_OK;
+}
+
+// The point a + s d against the torus's core circle: with w = a - centre, the squared distance
+// from the axis is q(s) = q0 + q1 s + q2 s^2 and the height along it z(s) = z0 + z1 s, so the
+// squared distance to the circle is g(s) = (sqrt(q) - R)^2 + z^2.
+typedef struct {
+  double q0, q1, q2, z0, z1, R;
+} CoreLine;
+
+// g(s) and, when g1 is not NULL, g'(s) and g''(s).
+static double coreDist2(const CoreLine* L, double s, double* g1, double* g2) {
+  double q = (L->q2 * s + L->q1) * s + L->q0;
+  if (q < 0) q = 0;  // rounding
+  const double rho = sqrt(q), z = L->z0 + L->z1 * s, e = rho - L->R;
+  if (g1) {
+    // rho' = q' / (2 rho), rho'' = q'' / (2 rho) - q'^2 / (4 rho^3); on the axis itself (rho = 0,
+    // where g has a ridge, never a minimum for R > 0) the rho terms are dropped.
+    const double dq = 2 * L->q2 * s + L->q1;
+    double r1 = 0, r2 = 0;
+    if (rho > 1e-12 * L->R) {
+      r1 = dq / (2 * rho);
+      r2 = (2 * L->q2 - 2 * r1 * r1) / (2 * rho);
+    }
+    *g1 = 2 * e * r1 + 2 * z * L->z1;
+    *g2 = 2 * r1 * r1 + 2 * e * r2 + 2 * L->z1 * L->z1;
+  }
+  return e * e + z * z;
+}
+
+// Minimum of g over [lo, hi] near s0: Newton on g' = 0, kept inside a bracket that shrinks with
+// the sign of g' (bisection when a Newton step leaves it or the curvature is not positive).
+static double refineMin(const CoreLine* L, double s0, double lo, double hi, double* gmin) {
+  double s = s0;
+  for (int it = 0; it < 60; it++) {
+    double g1, g2;
+    coreDist2(L, s, &g1, &g2);
+    if (g1 == 0) break;
+    if (g1 > 0) {
+      hi = s;
+    } else {
+      lo = s;
+    }
+    double sn = g2 > 0 ? s - g1 / g2 : 0.5 * (lo + hi);
+    if (!(sn > lo && sn < hi)) sn = 0.5 * (lo + hi);
+    if (fabs(sn - s) <= 1e-15) {
+      s = sn;
+      break;
+    }
+    s = sn;
+  }
+  *gmin = coreDist2(L, s, NULL, NULL);
+  return s;
+}
+
+double aswg_torusCapsuleClearance(const aswgTorus* t, const double a[3], const double b[3],
+                                  double radius) {
+  if (!t || !a || !b) return (double)NAN;
+  const double* n = t->axis;
+  double u0[3], d[3];
+  for (int i = 0; i < 3; i++) {
+    u0[i] = a[i] - t->center[i];
+    d[i] = b[i] - a[i];
+  }
+  CoreLine L;
+  L.z0 = u0[0] * n[0] + u0[1] * n[1] + u0[2] * n[2];
+  L.z1 = d[0] * n[0] + d[1] * n[1] + d[2] * n[2];
+  double up[3], dp[3];
+  for (int i = 0; i < 3; i++) {
+    up[i] = u0[i] - L.z0 * n[i];
+    dp[i] = d[i] - L.z1 * n[i];
+  }
+  L.q0 = up[0] * up[0] + up[1] * up[1] + up[2] * up[2];
+  L.q1 = 2 * (up[0] * dp[0] + up[1] * dp[1] + up[2] * dp[2]);
+  L.q2 = dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2];
+  L.R = t->R;
+  if (!isfinite(L.q0 + L.q1 + L.q2 + L.z0 + L.z1 + radius)) return (double)NAN;
+
+  // Why a grid and then Newton: g = |w|^2 + R^2 - 2 R |w_perp| is a convex quadratic minus a
+  // convex function, so it can have two separate minima (a segment across the wheel passes
+  // the rim twice) but its curvature never exceeds that of the quadratic, 2 |d|^2: between
+  // grid points 1/N apart no basin can hide below the grid by more than |d|^2 / (4 N^2), and
+  // each grid minimum is refined to rounding within its two neighbouring cells.
+  enum { N = 32 };
+  double g[N + 1];
+  for (int i = 0; i <= N; i++)
+    g[i] = coreDist2(&L, (double)i / N, NULL, NULL);
+  double best = g[0];
+  for (int i = 0; i <= N; i++) {
+    if (g[i] < best) best = g[i];
+    const int left = i == 0 || g[i] < g[i - 1], right = i == N || g[i] <= g[i + 1];
+    if (!(left && right) || L.q2 + L.z1 * L.z1 == 0) continue;  // not a grid minimum, or a ball
+    double gm;
+    refineMin(&L, (double)i / N, i > 0 ? (double)(i - 1) / N : 0, i < N ? (double)(i + 1) / N : 1,
+              &gm);
+    if (gm < best) best = gm;
+  }
+  return sqrt(best) - t->r - radius;
+}
+
+aswStatus aswg_rimClearanceEval(double dist[ASWG_NSEGMENT], int* interference,
+                                const aswgTorus* t, const aswModel* m, const aswgArmShape* s,
+                                const aswBodies* b, aswSide side) {
+  if (interference) *interference = 0;
+  if (!dist || !t || !m || !s || !b) return ASW_ERR_INVALID;
+  double a[ASWG_NSEGMENT][3], e[ASWG_NSEGMENT][3];
+  aswg_armCapsules(a, e, m, s, b, side);
+  dist[ASW_HAND] = (double)INFINITY;  // the hand holds the rim
+  dist[ASW_HUMERUS] = aswg_torusCapsuleClearance(t, a[ASW_HUMERUS], e[ASW_HUMERUS],
+                                                 s->radius[ASW_HUMERUS]);
+  const double* D = a[ASW_HAND];
+  const int fore[2] = {ASW_ULNA, ASW_RADIUS};
+  for (int j = 0; j < 2; j++) {
+    const int k = fore[j];
+    double end[3];
+    clipAtWrist(end, a[k], e[k], D, s->radius[ASW_HAND]);
+    dist[k] = aswg_torusCapsuleClearance(t, a[k], end, s->radius[k]);
+  }
+  int hit = 0, bad = 0;
+  for (int k = 0; k < ASWG_NSEGMENT; k++) {
+    hit |= dist[k] < 0;
+    bad |= isnan(dist[k]) || s->radius[k] < 0;
+  }
+  if (bad) {
+    for (int k = 0; k < ASWG_NSEGMENT; k++)
+      dist[k] = (double)NAN;
+    return ASW_ERR_INVALID;  // non-finite pose or negative radius
+  }
+  if (interference) *interference = hit;
+  return ASW_OK;
+}

@@ -106,6 +106,40 @@ ASWG_API aswStatus aswg_clearanceEval(double dist[ASWG_NSEGMENT], int* interfere
 // ASWG_RIM_NU x ASWG_RIM_NV vertices. Errors as aswg_meshTorus (e.g. tube >= radius).
 ASWG_API aswStatus aswg_rimMesh(aswgMesh** out, const aswCockpit* c, double tube, aswError* err);
 
+//------------------------------------------------------------------------------------------------
+// The rim as an exact torus (no mesh)
+//
+// The rim of a case's wheel is a torus known in closed form, so its clearance needs neither a
+// tessellation (whose facets depart from the torus by up to 0.6 mm at 96 x 12) nor a search
+// structure built per case: the distance from a segment to the tube's core circle is a 1-D
+// minimization (aswg_torusCapsuleClearance). A study runs this on every frame of every case.
+
+typedef struct aswgTorus_ {
+  double center[3];  // [m], cockpit frame
+  double axis[3];    // unit axis
+  double R;          // major radius, centre to the tube's core circle [m]
+  double r;          // tube radius [m], 0 < r < R
+} aswgTorus;
+
+// The rim of cockpit c as a torus: the same centre, axis and radii as aswg_rimMesh.
+// ASW_ERR_INVALID (message in err, nullable) on NULL arguments, non-finite values, or a tube
+// outside 0 < tube < c->radius.
+ASWG_API aswStatus aswg_rimTorus(aswgTorus* t, const aswCockpit* c, double tube, aswError* err);
+
+// Signed clearance of the capsule a-b [m] of radius [m] to the solid torus t: the distance from
+// the segment to the core circle, minus r, minus radius. > 0 clear; < 0 the capsule overlaps
+// the rim by that much (for a ball, exactly its penetration depth). Accurate to rounding
+// (about 1e-15 m relative to the sizes); NaN for non-finite input.
+ASWG_API double aswg_torusCapsuleClearance(const aswgTorus* t, const double a[3], const double b[3],
+                                           double radius);
+
+// The rim's clearance of every segment at body poses b, with the rule of a GRIPPED part: the
+// humerus whole, the forearm capsules outside the wrist zone, the hand not checked (+INFINITY).
+// Same outputs and errors as aswg_clearanceEval; a pure function (thread-safe).
+ASWG_API aswStatus aswg_rimClearanceEval(double dist[ASWG_NSEGMENT], int* interference,
+                                         const aswgTorus* t, const aswModel* m,
+                                         const aswgArmShape* s, const aswBodies* b, aswSide side);
+
 #ifdef __cplusplus
 }
 #endif

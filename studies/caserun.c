@@ -387,20 +387,15 @@ int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r) {
   }
 
   // Cockpit clearance (geometry: cockpit_mesh): the study's FIXED parts, shared, and the rim of
-  // this case's own wheel (as `armsweep case` builds it), a small handle of its own.
-  aswgClearance* rim = NULL;
+  // this case's own wheel as an exact torus (as `armsweep case` checks it).
+  aswgTorus rim;
+  int have_rim = 0;
   aswgArmShape shape;
   double clr_min = (double)INFINITY, clr_th = (double)NAN;
   const int clear = s->clearance != NULL && run_frames > 0;
   if (clear) {
     aswg_armShapeDefault(&shape, m);
-    aswgMesh* rm_mesh = NULL;
-    aswError err;
-    if (aswg_rimMesh(&rm_mesh, &ck, ASWG_RIM_TUBE, &err) == ASW_OK) {
-      aswgPart part = {rm_mesh, "rim", ASWG_PART_GRIPPED};
-      if (aswg_clearanceCreate(&rim, &part, 1, &err) != ASW_OK) rim = NULL;
-      aswg_meshFree(rm_mesh);
-    }
+    have_rim = aswg_rimTorus(&rim, &ck, ASWG_RIM_TUBE, NULL) == ASW_OK;
   }
 
   for (int i = 0; i < run_frames; i++) {
@@ -428,7 +423,8 @@ int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r) {
       double dist[ASWG_NSEGMENT], dr[ASWG_NSEGMENT];
       if (aswg_clearanceEval(dist, NULL, s->clearance, m, &shape, &fr.bodies, sj->side) ==
           ASW_OK) {
-        if (rim && aswg_clearanceEval(dr, NULL, rim, m, &shape, &fr.bodies, sj->side) == ASW_OK) {
+        if (have_rim &&
+            aswg_rimClearanceEval(dr, NULL, &rim, m, &shape, &fr.bodies, sj->side) == ASW_OK) {
           for (int k = 0; k < ASWG_NSEGMENT; k++) {
             if (dr[k] < dist[k]) dist[k] = dr[k];
           }
@@ -475,7 +471,6 @@ int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r) {
   for (int k = 0; k < nm; k++) {
     if (act[k] == -(double)INFINITY) act[k] = (double)NAN;
   }
-  aswg_clearanceFree(rim);
   if (clear && clr_min < (double)INFINITY) {
     *FIELD(r, O_CLR_MIN, double) = clr_min * 1e3;
     *FIELD(r, O_CLR_MIN_TH, double) = clr_th;

@@ -489,8 +489,10 @@ static void writeRow(FILE* f, const aswFrame* fr, aswSide side, int loads, const
 
 typedef struct {
   aswgClearance* cl;
-  aswgMesh* mesh[2 * CLI_MAX_MESHES + 1];
+  aswgMesh* mesh[2 * CLI_MAX_MESHES];
   int nmesh;
+  aswgTorus rim;  // the wheel's own rim (exact torus), when have_rim
+  int have_rim;
   aswgArmShape shape;
   char desc[1024];  // the parts, for the summary
   double min[ASWG_NSEGMENT], tmin[ASWG_NSEGMENT], thmin[ASWG_NSEGMENT];
@@ -534,16 +536,16 @@ static int clearanceSetup(CaseClear* c, const CaseArgs* a, const aswModel* m) {
     if (len >= sizeof(c->desc)) len = sizeof(c->desc) - 1;
   }
   if (a->nrim == 0 && a->rim_tube > 0) {
-    // The rim of this case's wheel, so it follows --center, --tilt and --radius.
-    aswStatus st = aswg_rimMesh(&c->mesh[c->nmesh], &a->cockpit, a->rim_tube, &err);
+    // The rim of this case's wheel, so it follows --center, --tilt and --radius: an exact
+    // torus, as in a study run.
+    aswStatus st = aswg_rimTorus(&c->rim, &a->cockpit, a->rim_tube, &err);
     if (st != ASW_OK) {
       cli_error("--rim-tube %g mm with a %g mm rim: %s", a->rim_tube * 1e3, a->cockpit.radius * 1e3,
                 err.msg);
       clearanceFree(c);
       return CLI_EXIT_USAGE;
     }
-    parts[c->nmesh] = (aswgPart){c->mesh[c->nmesh], "rim", ASWG_PART_GRIPPED};
-    c->nmesh++;
+    c->have_rim = 1;
     snprintf(c->desc + len, sizeof(c->desc) - len, "; rim from the wheel, tube %g mm",
              a->rim_tube * 1e3);
   }
@@ -563,12 +565,22 @@ static void clearanceFrame(CaseClear* c, const aswModel* m, const aswFrame* fr, 
   *hit = 0;
   const int solved = fr->status == ASW_FRAME_OK || fr->status == ASW_FRAME_JOINT_LIMIT ||
                      fr->status == ASW_FRAME_OVER_CAPACITY;
-  if (!solved || aswg_clearanceEval(d, hit, c->cl, m, &c->shape, &fr->bodies, side) != ASW_OK) {
+  double dr[ASWG_NSEGMENT];
+  int hr = 0;
+  if (!solved || aswg_clearanceEval(d, hit, c->cl, m, &c->shape, &fr->bodies, side) != ASW_OK ||
+      (c->have_rim &&
+       aswg_rimClearanceEval(dr, &hr, &c->rim, m, &c->shape, &fr->bodies, side) != ASW_OK)) {
     for (int k = 0; k < ASWG_NSEGMENT; k++)
       d[k] = (double)NAN;
     *hit = 0;
     c->nskip++;
     return;
+  }
+  if (c->have_rim) {
+    for (int k = 0; k < ASWG_NSEGMENT; k++) {
+      if (dr[k] < d[k]) d[k] = dr[k];
+    }
+    *hit |= hr;
   }
   for (int k = 0; k < ASWG_NSEGMENT; k++) {
     if (d[k] < c->min[k]) {

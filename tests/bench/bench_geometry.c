@@ -1,8 +1,10 @@
 // bench_geometry.c: the reach envelope and the arm clearance (geometry/reach.h, clearance.h).
 //  - envelope build per subject (sampling + CGAL), hull and the default alpha shape;
 //  - per-frame queries along the default turn: the inside test of the knob point, and the
-//    4-capsule clearance against the default cockpit (geometry/cockpit-default.off + the rim),
-//    compared with the rest of the pipeline per frame (posture, velocities, loads).
+//    4-capsule clearance against the default cockpit as a study runs it (the fixed parts of
+//    geometry/cockpit-default.off through CGAL's AABB tree, the rim as the exact torus),
+//    compared with the rest of the pipeline per frame (posture, velocities, loads); for
+//    reference the same rim as a 96 x 12 mesh through CGAL, and the per-case set-up of each.
 // One thread; medians over repeated passes. Not a test: nothing here fails on a slow machine.
 #include <math.h>
 #include <stdio.h>
@@ -147,7 +149,7 @@ void bench_geometry(void) {
   // Inside tests of the knob point, hull and alpha.
   aswgEnvelope *eh = NULL, *ea = NULL;
   aswgMesh *fixed = NULL, *rim = NULL;
-  aswgClearance* cl = NULL;
+  aswgClearance *cl = NULL, *clf = NULL;
   double* tq = malloc(sizeof(double) * NF * REPS);
   if (!tq || aswg_reachEnvelope(&eh, &m, ASWG_REACH_DEFAULT_SAMPLES, ASWG_HULL, 0, &err) ||
       aswg_reachEnvelope(&ea, &m, ASWG_REACH_DEFAULT_SAMPLES, ASWG_ALPHA, ASWG_REACH_DEFAULT_ALPHA,
@@ -180,7 +182,41 @@ void bench_geometry(void) {
   }
   aswgArmShape shape;
   aswg_armShapeDefault(&shape, &m);
+  aswgTorus torus;
+  if (aswg_clearanceCreate(&clf, parts, 1, &err) != ASW_OK ||
+      aswg_rimTorus(&torus, &c, ASWG_RIM_TUBE, &err) != ASW_OK) {
+    printf("bench_geometry: %s\n", err.msg);
+    goto done;
+  }
+  // What a study does per frame: the fixed parts (CGAL) and the case's rim (exact torus).
   int n = 0;
+  for (int r = 0; r < REPS; r++) {
+    for (int i = 0; i < NF; i++) {
+      double dist[ASWG_NSEGMENT], dr[ASWG_NSEGMENT];
+      int hit, hr;
+      double t0 = nowSec();
+      aswg_clearanceEval(dist, &hit, clf, &m, &shape, &bodies[i], ASW_RIGHT);
+      aswg_rimClearanceEval(dr, &hr, &torus, &m, &shape, &bodies[i], ASW_RIGHT);
+      tq[n++] = nowSec() - t0;
+      sink += hit + hr;
+    }
+  }
+  qsort(tq, (size_t)n, sizeof(double), cmpD);
+  const double clear = tq[n / 2];
+  report("4-capsule clearance: dashboard, door + exact rim", tq, n);
+  n = 0;
+  for (int r = 0; r < REPS; r++) {
+    for (int i = 0; i < NF; i++) {
+      double dr[ASWG_NSEGMENT];
+      int hr;
+      double t0 = nowSec();
+      aswg_rimClearanceEval(dr, &hr, &torus, &m, &shape, &bodies[i], ASW_RIGHT);
+      tq[n++] = nowSec() - t0;
+      sink += hr;
+    }
+  }
+  report("  of which the exact rim (3 capsules)", tq, n);
+  n = 0;
   for (int r = 0; r < REPS; r++) {
     for (int i = 0; i < NF; i++) {
       double dist[ASWG_NSEGMENT];
@@ -191,18 +227,41 @@ void bench_geometry(void) {
       sink += hit;
     }
   }
-  qsort(tq, (size_t)n, sizeof(double), cmpD);
-  const double clear = tq[n / 2];
-  report("4-capsule clearance (dashboard, door, rim)", tq, n);
+  report("reference: the same with the rim as a 96 x 12 mesh", tq, n);
   for (int i = 0; i < np; i++)
     tq[i] = tpipe[i];
   report("pipeline without geometry (frame + loads)", tq, np);
-  printf("  clearance / pipeline per frame: %.2f (%zu + %zu triangles)\n", clear / pipe,
-         aswg_clearanceTriangleCount(cl, ASW_HAND),
-         aswg_clearanceTriangleCount(cl, ASW_HUMERUS) - aswg_clearanceTriangleCount(cl, ASW_HAND));
+  printf("  clearance / pipeline per frame: %.2f (%zu fixed triangles + the torus)\n", clear / pipe,
+         aswg_clearanceTriangleCount(clf, ASW_HUMERUS));
+  // Per-case set-up of the rim: the torus, or a mesh and its search structure.
+  {
+    enum { NS = 20 };
+    double ts[NS], tm[NS];
+    for (int k = 0; k < NS; k++) {
+      aswgTorus tt;
+      double t0 = nowSec();
+      aswg_rimTorus(&tt, &c, ASWG_RIM_TUBE, NULL);
+      double t1 = nowSec();
+      aswgMesh* rm = NULL;
+      aswgClearance* rc = NULL;
+      if (aswg_rimMesh(&rm, &c, ASWG_RIM_TUBE, &err) == ASW_OK) {
+        aswgPart pt = {rm, "rim", ASWG_PART_GRIPPED};
+        if (aswg_clearanceCreate(&rc, &pt, 1, &err) != ASW_OK) rc = NULL;
+      }
+      double t2 = nowSec();
+      aswg_clearanceFree(rc);
+      aswg_meshFree(rm);
+      sink += (int)tt.R;
+      ts[k] = t1 - t0;
+      tm[k] = t2 - t1;
+    }
+    printf("  per-case rim set-up: exact torus %.3f us, 96 x 12 mesh + AABB tree %.2f ms\n",
+           1e6 * median(ts, NS), 1e3 * median(tm, NS));
+  }
   (void)sink;
 done:
   aswg_clearanceFree(cl);
+  aswg_clearanceFree(clf);
   aswg_meshFree(fixed);
   aswg_meshFree(rim);
   aswg_envelopeFree(eh);

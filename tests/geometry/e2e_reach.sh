@@ -119,12 +119,22 @@ awk -F, '
     if ($(col["interference"]) != 0) { print "FAIL: interference on row " NR; bad = 1; exit } }
   END { if (rows != 801) { print "FAIL: " rows " rows"; bad = 1 } ; exit bad }' "$tmp/c.csv" || fail=1
 
-# The shipped rim file gives the same columns as the rim built from the wheel.
+# The shipped rim file (the 96 x 12 mesh of the default rim) gives the same columns as the
+# exact rim built from the wheel, to within the mesh's facet deviation (0.621 mm), and the
+# same interference flags. The hand column is not checked against a rim: equal either way.
 "$BIN" case --no-loads --cockpit-mesh "$MESH" --rim-mesh "$RIM" -o "$tmp/c2.csv" >/dev/null 2>&1 ||
   { echo "FAIL: case --rim-mesh exited non-zero"; fail=1; }
 paste -d, <(cut -d, -f1 "$tmp/c.csv") <(rev "$tmp/c.csv" | cut -d, -f1-5 | rev) >"$tmp/a"
 paste -d, <(cut -d, -f1 "$tmp/c2.csv") <(rev "$tmp/c2.csv" | cut -d, -f1-5 | rev) >"$tmp/b"
-cmp -s "$tmp/a" "$tmp/b" || { echo "FAIL: rim file and generated rim differ"; fail=1; }
+paste -d, "$tmp/a" "$tmp/b" | awk -F, '
+  NR == 1 { next }
+  { if ($1 != $7 || $6 != $12) { print "FAIL: row " NR ": time or interference differ"; bad = 1; exit }
+    for (k = 2; k <= 5; k++) { d = $k - $(k + 6); if (d < 0) d = -d; if (d > mx) mx = d }
+    rows++ }
+  END { if (bad) exit 1
+        if (rows != 801 || !(mx <= 0.621)) { print "FAIL: rim file and exact rim differ by " mx " mm over " rows " rows"; exit 1 }
+        printf "exact rim vs the shipped rim mesh: max difference %.3f mm over %d frames\n", mx, rows }' ||
+  fail=1
 
 # A left arm in the mirrored cockpit (mesh mirrored in Y) has the same clearance.
 awk 'NR == 1 || /^#/ { print; next } !c { print; c = 1; nv = $1; next }
