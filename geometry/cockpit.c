@@ -68,6 +68,20 @@ void asw_grip(const aswCockpit* c, aswNum theta, aswGrip* g) {
   if (c->side == ASW_LEFT) g->center[1] = -g->center[1];
 }
 
+void asw_gripRate(const aswCockpit* c, aswNum theta, aswGrip* dg) {
+  // d point = rr e_t, d tangent = -e_r (asw_knobPose: d e_t / d psi = -e_r), so the tangent's
+  // rate is the point's second derivative over rr; t2 = axis x tangent with a fixed axis.
+  aswNum axis[3], dd[3];
+  memset(dg, 0, sizeof(*dg));
+  asw_knobPose(c, theta, NULL, axis, NULL, dg->point, dd);
+  const aswNum rr = c->radius + c->knob_offset;
+  for (int i = 0; i < 3; i++)
+    dg->tangent[i] = rr != 0 ? dd[i] / rr : 0;
+  dg->t2[0] = axis[1] * dg->tangent[2] - axis[2] * dg->tangent[1];
+  dg->t2[1] = axis[2] * dg->tangent[0] - axis[0] * dg->tangent[2];
+  dg->t2[2] = axis[0] * dg->tangent[1] - axis[1] * dg->tangent[0];
+}
+
 //------------------------------------------------------------------------------------------------
 // Steering-angle profiles.
 

@@ -170,6 +170,10 @@ typedef struct aswGrip_ {
 // Grip target at steering angle theta.
 void asw_grip(const aswCockpit* c, aswNum theta, aswGrip* g);
 
+// Its derivative with respect to theta: point, tangent and t2 (per rad); axis, hand_axis,
+// center and wheel_axis do not move with theta and are set to 0.
+void asw_gripRate(const aswCockpit* c, aswNum theta, aswGrip* dg);
+
 // Knob pose at steering angle theta, in the arm frame (the cockpit frame mirrored to a right
 // arm when side is ASW_LEFT). Outputs (any may be NULL): grip point [m], knob axis (unit,
 // toward the driver), tangent (unit, direction of increasing theta), wheel axis (unit, toward

@@ -682,19 +682,17 @@ aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
 // Four evaluations in all, against the four extra tightly converged posture solves of
 // five-point stencils on the solution path.
 
-// Derivatives of g and G with respect to theta at a fixed posture: central differences of the
-// grip equations (no kinematics: only the knob target moves; error ~1e-11 relative).
-static void gripTheta(const Eval* e, const aswCockpit* c, aswNum theta,
+// Derivatives of g and G with respect to theta at a fixed posture, from the rate of the grip
+// target (the kinematics do not move): rows 0-2 are P - point, rows 3-4 are linear in the
+// target's tangent and t2, whose rates aswk_grip then takes in their place.
+static void gripTheta(const Eval* e, const aswCockpit* c, const Target* tg, aswNum theta,
                       aswNum gth[ASW_NGRIP], aswNum Gth[ASW_NGRIP * ASW_NDOF]) {
-  const aswNum ht = 1e-5;
-  Target tp, tm;
-  aswNum gp[ASW_NGRIP], gm[ASW_NGRIP], Gp[ASW_NGRIP * ASW_NDOF], Gm[ASW_NGRIP * ASW_NDOF];
-  makeTarget(c, theta + ht, &tp);
-  makeTarget(c, theta - ht, &tm);
-  aswk_grip(&e->k, &tp, gp, Gp);
-  aswk_grip(&e->k, &tm, gm, Gm);
-  for (int i = 0; i < ASW_NGRIP; i++) gth[i] = (gp[i] - gm[i]) / (2 * ht);
-  for (int i = 0; i < ASW_NGRIP * ASW_NDOF; i++) Gth[i] = (Gp[i] - Gm[i]) / (2 * ht);
+  Target dt;
+  asw_gripRate(c, theta, &dt);
+  memcpy(dt.hand_axis, tg->hand_axis, sizeof(dt.hand_axis));  // the hand's own axis: fixed
+  aswk_grip(&e->k, &dt, gth, Gth);
+  for (int i = 0; i < 3; i++) gth[i] = -dt.point[i];
+  memset(Gth, 0, sizeof(aswNum) * 3 * ASW_NDOF);
 }
 
 // x = py + Z z with B z = -c (B symmetric positive definite, 2 x 2).
@@ -723,13 +721,13 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   const aswNum hz = 3e-8;
   aswNum KZ[2][ASW_NDOF], B[4];
   Eval ep;
+  Target tg;
+  makeTarget(c, theta, &tg);
   for (int j = 0; j < 2; j++) {
     aswPose pj = *p;
     aswNum dz[ASW_NDOF], gl[ASW_NDOF];
     for (int i = 0; i < ASW_NDOF; i++) dz[i] = hz * ASWN_Z(&ns, i, j);
     aswk_step(&pj, dz);
-    Target tg;
-    makeTarget(c, theta, &tg);
     evaluate(m, &tg, &pj, &ep, 1);
     (*evals)++;
     lagGrad(&ep, lam, gl);
@@ -752,7 +750,7 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
 
   // Tangent: G x' = -g_th; Z^T (K x' + G_th^T lam) = 0.
   aswNum gth[ASW_NGRIP], Gth[ASW_NGRIP * ASW_NDOF], py[ASW_NDOF], xd[ASW_NDOF], cz[2];
-  gripTheta(e0, c, theta, gth, Gth);
+  gripTheta(e0, c, &tg, theta, gth, Gth);
   aswn_rangeStep(&ns, gth, py);
   for (int r = 0; r < 2; r++) {
     aswNum s = 0;
@@ -779,9 +777,9 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
     aswNum dx[ASW_NDOF];
     for (int i = 0; i < ASW_NDOF; i++) dx[i] = s * xd[i];
     aswk_step(&ps, dx);
-    Target tg;
-    makeTarget(c, theta + s, &tg);
-    evaluate(m, &tg, &ps, &es[q], 1);
+    Target ts;
+    makeTarget(c, theta + s, &ts);
+    evaluate(m, &ts, &ps, &es[q], 1);
     (*evals)++;
     lagGrad(&es[q], lam, Fs[q]);
   }
