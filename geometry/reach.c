@@ -297,18 +297,36 @@ int aswg_profileFrameCount(const aswProfile* p, double rate) {
   return nf > 1e8 ? 0 : (int)nf;
 }
 
+double aswg_reachDefaultMargin(const aswModel* m) {
+  if (!m) return 0;
+  double len = 0;
+  const double* seg[3][2] = {{m->pO_h, m->pA_h}, {m->pA_r, m->pD_r}, {m->pD_p, m->pP_p}};
+  for (int k = 0; k < 3; k++) {
+    double s2 = 0;
+    for (int i = 0; i < 3; i++) {
+      const double d = seg[k][1][i] - seg[k][0][i];
+      s2 += d * d;
+    }
+    len += sqrt(s2);
+  }
+  return ASWG_REACH_DEFAULT_MARGIN * len;
+}
+
 aswStatus aswg_knobPathShare(double* share, int* first_out_frame, const aswgEnvelope* e,
-                             const aswCockpit* c, const aswProfile* p, double rate) {
+                             const aswCockpit* c, const aswProfile* p, double rate,
+                             double margin) {
   if (share) *share = 0;
   if (first_out_frame) *first_out_frame = -1;
   const int nf = aswg_profileFrameCount(p, rate);
-  if (!e || !c || nf <= 0) return ASW_ERR_INVALID;
+  if (!e || !c || nf <= 0 || !(margin >= 0) || !isfinite(margin)) return ASW_ERR_INVALID;
   int inside = 0, first = -1;
   for (int i = 0; i < nf; i++) {
     double th, dth, ddth, P[3];
     asw_profileEval(p, p->t_start + i / rate, &th, &dth, &ddth);
     asw_knobPose(c, th, P, NULL, NULL, NULL, NULL);
-    if (aswg_envelopeInside(e, P) == 1) {
+    const int in = aswg_envelopeInside(e, P) == 1 ||
+                   (margin > 0 && aswg_envelopeDistance(e, P, NULL) <= margin);
+    if (in) {
       inside++;
     } else if (first < 0) {
       first = i;

@@ -86,13 +86,23 @@ ASWG_API aswStatus aswg_reachEnvelopeSide(aswgEnvelope** out, const aswModel* m,
 // floor(duration * rate) + 1, frame i at t = t_start + i / rate. 0 for a bad rate or duration.
 ASWG_API int aswg_profileFrameCount(const aswProfile* p, double rate);
 
+// A sampled envelope lies inside the true reach set: reachable grip points outside it by up to
+// about 4.5 % (hull) and 8 % (alpha shape) of the arm's length were measured with the default
+// sample count (docs/geometry.md, "Sampling and convergence"). The knob path test therefore
+// accepts points within a margin of the envelope; by default ASWG_REACH_DEFAULT_MARGIN times
+// the arm's length |OA| + |AD| + |DP| of the model (aswg_reachDefaultMargin).
+#define ASWG_REACH_DEFAULT_MARGIN 0.10
+ASWG_API double aswg_reachDefaultMargin(const aswModel* m);
+
 // The share of the knob path inside envelope e: the knob grip points (asw_knobPose, arm frame)
-// at the frames of profile p at `rate` frames per second, tested with aswg_envelopeInside.
+// at the frames of profile p at `rate` frames per second, each inside when aswg_envelopeInside
+// says so or it lies within `margin` [m] >= 0 of the envelope (aswg_envelopeDistance).
 //  share            nullable; receives the fraction of frames inside, 0..1
 //  first_out_frame  nullable; receives the first frame outside, or -1 if none is
-// ASW_ERR_INVALID on NULL e, c or p, or a profile without frames.
+// ASW_ERR_INVALID on NULL e, c or p, a profile without frames, or a margin < 0 or not finite.
 ASWG_API aswStatus aswg_knobPathShare(double* share, int* first_out_frame, const aswgEnvelope* e,
-                                      const aswCockpit* c, const aswProfile* p, double rate);
+                                      const aswCockpit* c, const aswProfile* p, double rate,
+                                      double margin);
 
 #ifdef __cplusplus
 }

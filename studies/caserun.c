@@ -62,7 +62,9 @@ static const aswsOutput kOutputs[] = {
   {"/metrics/eq_residual_max", ASWS_F64, ASWS_D_NONE, "1",
    "largest Eq. 12 equilibrium residual, relative to the load scale", -1},
   {"/metrics/reach_share", ASWS_F64, ASWS_D_NONE, "1",
-   "share of the knob path's frames inside the subject's reach envelope (NaN: not checked)", -1},
+   "share of the knob path's frames inside the subject's reach envelope or within the reach "
+   "margin of it (NaN: not checked)",
+   -1},
   {"/cases/crc32", ASWS_U32, ASWS_D_NONE, "1",
    "CRC-32 (zlib) of the case's stored values, every per-case dataset except this one", -1},
   // Cockpit clearance (only with geometry: cockpit_mesh).
@@ -372,7 +374,9 @@ int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r) {
   if (s->reach_filter && sj->reach) {
     double share = (double)NAN;
     int first_out = -1;
-    if (aswg_knobPathShare(&share, &first_out, sj->reach, &ck, prof, s->rate) == ASW_OK) {
+    const double margin =
+        s->reach_margin >= 0 ? s->reach_margin : aswg_reachDefaultMargin(&sj->model);
+    if (aswg_knobPathShare(&share, &first_out, sj->reach, &ck, prof, s->rate, margin) == ASW_OK) {
       *FIELD(r, O_REACH_SHARE, double) = share;
       if (first_out >= 0 && !s->run_filtered) {
         double th, dth, ddth;

@@ -1,14 +1,14 @@
-# Knob placement sweep on the default wheel: where on the rim (at steering angle 0), how high
-# above the rim plane and how far outside the rim line to fit the knob. 19 x 4 x 2 = 152 cases.
-# Design studies use the corrected model (engine/models/corrected.yaml); until it is shipped
-# the run falls back to the paper's model and says so (the results record which was used).
-# Knob positions whose path leaves the subject's reach envelope are recorded as filtered
-# (/cases/reach_filtered, status 4) and not solved. The convex hull is used: it is the
-# conservative envelope (about 43 of the 152 cases filtered, none of them solvable within the
-# joint limits); the default alpha shape at 50000 samples also drops some cases the posture
-# solver solves without exceeding a limit.
+# Knob placement sweep: where on the rim (at steering angle 0), how high above the rim plane
+# and how far outside the rim line to fit the knob, on the default wheel and on the same wheel
+# 120 mm further forward (the seat moved back). 19 x 4 x 2 x 2 = 304 cases, corrected model.
+# Knob positions whose path leaves the subject's reach envelope by more than the reach margin
+# (10 % of the arm's length by default, which covers the envelope's sampling erosion) are
+# recorded as filtered (/cases/reach_filtered, status 4) and not solved: 62 of the 304, all on
+# the far wheel, and each of them is out of reach when solved anyway (run_filtered: true). The
+# envelope ignores the hand's orientation on the knob, so some unfiltered cases still have
+# frames the posture solver finds out of reach.
 study: knob-placement
-description: Knob position, height and offset on the default wheel, default turn at 25 Hz.
+description: Knob position, height and offset on the default wheel and on one 120 mm further forward, default turn at 25 Hz.
 model: corrected
 model_fallback: paper
 task:
@@ -19,6 +19,7 @@ cockpit:
   knob_angle_deg: {from: -180, to: 90, step: 15}
   knob_height_mm: [30, 50, 70, 90]
   knob_offset_mm: [0, 30]
+  center_x_mm: [400, 520]
 geometry:
   reach_filter: true
   reach_kind: hull

@@ -215,6 +215,8 @@ static const ysKey kGeometryKeys[] = {
     {.name = "reach_samples", .type = YS_INTEGER, .flags = YS_MIN | YS_MAX,
      .min = ASWG_REACH_MIN_SAMPLES, .max = ASWG_REACH_MAX_SAMPLES},
     {.name = "reach_kind", .type = YS_ENUM, .values = kReachKindValues},
+    {.name = "reach_margin_mm", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 1000,
+     .unit = "mm"},
     {.name = "run_filtered", .type = YS_BOOL},
     {.name = "cockpit_mesh", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 1, .max = 1000},
     {.name = "mesh_units", .type = YS_ENUM, .values = kMeshUnitValues},
@@ -994,6 +996,9 @@ static void readGeometry(Loader* L, struct fy_node* root) {
   s->reach_samples = (long)ys_integer(g, "reach_samples", ASWG_REACH_DEFAULT_SAMPLES);
   s->reach_kind = ys_enum(g, "reach_kind", kReachKindValues, 0) == 1 ? ASWG_HULL : ASWG_ALPHA;
   s->run_filtered = ys_bool(g, "run_filtered", false);
+  // The margin in mm, or < 0: each subject's default (aswg_reachDefaultMargin).
+  s->reach_margin = ys_number(g, "reach_margin_mm", -1);
+  if (s->reach_margin >= 0) s->reach_margin = aswu_mm(s->reach_margin);
   s->mesh_scale = ys_enum(g, "mesh_units", kMeshUnitValues, 0) == 1 ? 1.0 : 1e-3;
   char file[1000] = "";
   ys_string(file, sizeof(file), g, "cockpit_mesh");

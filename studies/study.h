@@ -187,6 +187,8 @@ typedef struct aswsStudy_ {
   int reach_filter;           // test each case's knob path against the subject's envelope
   long reach_samples;         // joint-space samples of each envelope
   int reach_kind;             // ASWG_ALPHA or ASWG_HULL
+  double reach_margin;        // knob points this close to the envelope count as inside [m];
+                              // < 0: aswg_reachDefaultMargin of each subject's model
   int run_filtered;           // run cases whose knob path leaves the envelope anyway
   char cockpit_mesh[1024];    // "" or the resolved path of the cockpit mesh (FIXED part)
   double mesh_scale;          // file unit -> m
@@ -302,7 +304,8 @@ typedef struct aswsRunOptions_ {
 typedef struct aswsRunReport_ {
   int64_t ncases, done, failed, computed;  // computed: in this session
   int64_t frames;                          // frames computed in this session
-  double wall_s, write_s;                  // session wall time, writer busy time
+  double wall_s, write_s;                  // session wall time, writer busy time (elapsed)
+  double write_cpu_s;                      // the writer thread's CPU time writing shards
   int signal;                              // signal that interrupted the run (0: none)
   int64_t status_count[ASWS_NCASE_STATUS];
   int64_t filtered;                        // cases filtered by the reach envelope (not run)

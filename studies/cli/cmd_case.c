@@ -65,6 +65,9 @@ const char cmd_case_usage[] =
     "                        leaves it\n"
     "  --reach-samples N     joint-space samples of the envelope (default 50000)\n"
     "  --reach-kind alpha|hull  envelope kind (default alpha)\n"
+    "  --reach-margin MM     knob points this close to the envelope count as inside (default\n"
+    "                        10 % of the arm's length: a sampled envelope lies inside the\n"
+    "                        true reach)\n"
     "Output:\n"
     "  -o, --output FILE     CSV file (written to FILE.tmp, then renamed); default stdout\n";
 
@@ -79,7 +82,8 @@ enum {
   OPT_REACH_CHECK,
   OPT_SKIP_UNREACHABLE,
   OPT_REACH_SAMPLES,
-  OPT_REACH_KIND
+  OPT_REACH_KIND,
+  OPT_REACH_MARGIN
 };
 
 typedef struct {
@@ -105,6 +109,7 @@ typedef struct {
   int reach_check, skip_unreachable;
   long reach_samples;
   int reach_kind;
+  double reach_margin;  // [m]; < 0: aswg_reachDefaultMargin of the subject's model
 } CaseArgs;
 
 static int parseArgs(int argc, char** argv, CaseArgs* a) {
@@ -129,6 +134,7 @@ static int parseArgs(int argc, char** argv, CaseArgs* a) {
       {"skip-unreachable", no_argument, 0, OPT_SKIP_UNREACHABLE},
       {"reach-samples", required_argument, 0, OPT_REACH_SAMPLES},
       {"reach-kind", required_argument, 0, OPT_REACH_KIND},
+      {"reach-margin", required_argument, 0, OPT_REACH_MARGIN},
       {0, 0, 0, 0}};
   const double deg = M_PI / 180, mm = 1e-3;
   memset(a, 0, sizeof(*a));
@@ -142,6 +148,7 @@ static int parseArgs(int argc, char** argv, CaseArgs* a) {
   a->rim_tube = ASWG_RIM_TUBE;
   a->reach_samples = ASWG_REACH_DEFAULT_SAMPLES;
   a->reach_kind = ASWG_REACH_DEFAULT_KIND;
+  a->reach_margin = -1;
   optind = 1;
   opterr = 0;
   int ch;
@@ -318,6 +325,16 @@ static int parseArgs(int argc, char** argv, CaseArgs* a) {
           return -1;
         }
         a->reach_samples = n;
+        break;
+      }
+      case OPT_REACH_MARGIN: {
+        if (cli_parseNum(optarg, "--reach-margin", &v)) return -1;
+        if (!(v >= 0) || v > 1000) {
+          cli_error("--reach-margin = %g mm out of range (must be within 0..1000)", v);
+          return -1;
+        }
+        a->reach_margin = v * mm;
+        a->reach_check = 1;
         break;
       }
       case OPT_REACH_KIND:
@@ -642,7 +659,8 @@ static int reachCheck(const CaseArgs* a, const aswModel* m, const aswProfile* pr
   }
   double share = 0;
   int first = -1;
-  st = aswg_knobPathShare(&share, &first, e, &a->cockpit, prof, a->rate);
+  const double margin = a->reach_margin >= 0 ? a->reach_margin : aswg_reachDefaultMargin(m);
+  st = aswg_knobPathShare(&share, &first, e, &a->cockpit, prof, a->rate, margin);
   const double vol = aswg_envelopeVolume(e);
   aswg_envelopeFree(e);
   if (st != ASW_OK) {
@@ -660,9 +678,10 @@ static int reachCheck(const CaseArgs* a, const aswModel* m, const aswProfile* pr
   }
   fprintf(info,
           "reach check: %.1f %% of the knob path (%d frames) inside the reach envelope (%s, %ld "
-          "samples, %.1f L)%s%s\n",
+          "samples, %.1f L) or within %.0f mm of it%s%s\n",
           100 * share, nf, a->reach_kind == ASWG_HULL ? "convex hull" : "alpha shape",
-          a->reach_samples, vol * 1e3, first >= 0 ? "; first frame outside: " : "", where);
+          a->reach_samples, vol * 1e3, margin * 1e3, first >= 0 ? "; first frame outside: " : "",
+          where);
   if (a->skip_unreachable && first >= 0) {
     cli_error(
         "case skipped: the knob path leaves the reach envelope at %s; %.1f %% of its %d "

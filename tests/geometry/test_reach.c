@@ -15,6 +15,7 @@
 #include "armsweep.h"
 #include "aswg.h"
 #include "clearance.h"
+#include "kinematics.h"
 #include "reach.h"
 
 static const double kPi = 3.14159265358979323846;
@@ -178,13 +179,20 @@ Test(reach, sample_is_deterministic_and_within_arm_length) {
 //------------------------------------------------------------------------------------------------
 // Envelopes
 
-// Every sampled grip point is inside its own envelope, hull and default alpha shape.
-Test(reach, samples_inside_own_envelope, .timeout = 120) {
+// Every sampled grip point is inside its own envelope, hull and default alpha shape. And the
+// default margin covers the envelope's erosion: the grip points of 200 000 further postures
+// within the limits (the Halton samples after the envelope's own, all truly reachable) lie
+// within aswg_reachDefaultMargin of it, so a sweep that filters with the margin never drops a
+// reachable knob position.
+Test(reach, samples_inside_own_envelope, .timeout = 300) {
   aswModel m;
   loadPaper(&m);
-  const size_t n = ASWG_REACH_DEFAULT_SAMPLES;
-  double* p = malloc(sizeof(double) * 3 * n);
-  cr_assert_eq(aswg_reachSample(p, &m, n), ASW_OK);
+  const size_t n = ASWG_REACH_DEFAULT_SAMPLES, M = 200000;
+  const double margin = aswg_reachDefaultMargin(&m);
+  cr_assert(fabs(margin - 0.1 * aswk_maxReach(&m)) < 1e-15);
+  double* p = malloc(sizeof(double) * 3 * (n + M));
+  cr_assert_not_null(p);
+  cr_assert_eq(aswg_reachSample(p, &m, n + M), ASW_OK);
   const int kinds[2] = {ASWG_HULL, ASWG_ALPHA};
   for (int k = 0; k < 2; k++) {
     aswgEnvelope* e = NULL;
@@ -195,6 +203,19 @@ Test(reach, samples_inside_own_envelope, .timeout = 120) {
     for (size_t i = 0; i < n; i++)
       out += aswg_envelopeInside(e, p + 3 * i) != 1;
     cr_assert_eq(out, 0, "kind %d: %zu of %zu sampled grip points outside", kinds[k], out, n);
+    double worst = 0;
+    for (size_t i = n; i < n + M; i++) {
+      if (aswg_envelopeInside(e, p + 3 * i) == 1) continue;
+      out++;
+      worst = fmax(worst, aswg_envelopeDistance(e, p + 3 * i, NULL));
+    }
+    cr_log_info("%s, %zu samples: %zu of %zu further reachable points outside, by up to %.1f mm "
+                "(default margin %.1f mm)",
+                kinds[k] == ASWG_HULL ? "hull" : "alpha shape", n, out, M, 1e3 * worst,
+                1e3 * margin);
+    cr_assert(out > 0, "a sampled envelope is expected to miss some reachable points");
+    cr_assert(worst < margin, "a reachable point lies %.1f mm outside (margin %.1f mm)",
+              1e3 * worst, 1e3 * margin);
     aswg_envelopeFree(e);
   }
   free(p);
@@ -305,17 +326,17 @@ Test(reach, knob_path_share_default_and_far, .timeout = 120) {
   asw_profileMinJerk(&p, 0, kPi, 8);
   double share = -1;
   int first = 99;
-  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 100), ASW_OK);
+  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 100, 0), ASW_OK);
   cr_assert_float_eq(share, 1.0, 1e-15, "share %.6f, first out %d", share, first);
   cr_assert_eq(first, -1);
 
   aswCockpit far = c;
   far.center[0] += 2.0;
-  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &far, &p, 100), ASW_OK);
+  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &far, &p, 100, 0), ASW_OK);
   cr_assert_float_eq(share, 0.0, 1e-15);
   cr_assert_eq(first, 0);
-  cr_assert_eq(aswg_knobPathShare(&share, &first, NULL, &c, &p, 100), ASW_ERR_INVALID);
-  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 0), ASW_ERR_INVALID);
+  cr_assert_eq(aswg_knobPathShare(&share, &first, NULL, &c, &p, 100, 0), ASW_ERR_INVALID);
+  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 0, 0), ASW_ERR_INVALID);
   aswg_envelopeFree(e);
 }
 
@@ -335,7 +356,7 @@ Test(reach, knob_path_share_partial_and_mirrored) {
   asw_profileMinJerk(&p, 0, kPi, 2);
   double share;
   int first;
-  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 50), ASW_OK);
+  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 50, 0), ASW_OK);
   int in = 0, f0 = -1;
   const int nf = aswg_profileFrameCount(&p, 50);
   cr_assert_eq(nf, 101);
@@ -363,9 +384,33 @@ Test(reach, knob_path_share_partial_and_mirrored) {
   double sl;
   int fl;
   cr_assert_eq(aswg_reachEnvelope(&el, &m, 20000, ASWG_HULL, 0, &err), ASW_OK, "%s", err.msg);
-  cr_assert_eq(aswg_knobPathShare(&sl, &fl, el, &left, &pl, 50), ASW_OK);
+  cr_assert_eq(aswg_knobPathShare(&sl, &fl, el, &left, &pl, 50, 0), ASW_OK);
   cr_assert_float_eq(sl, share, 1e-15);
   cr_assert_eq(fl, first);
+
+  // With a margin, a frame outside counts as inside when it lies within the margin of the
+  // envelope: the same share as a frame-by-frame test with aswg_envelopeDistance.
+  const double margins[3] = {0.01, 0.03, 1.0};
+  for (int k = 0; k < 3; k++) {
+    cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 50, margins[k]), ASW_OK);
+    int inm = 0, fm = -1;
+    for (int i = 0; i < nf; i++) {
+      double th, d1, d2, P[3];
+      asw_profileEval(&p, i / 50.0, &th, &d1, &d2);
+      asw_knobPose(&c, th, P, NULL, NULL, NULL, NULL);
+      if (aswg_envelopeInside(e, P) == 1 || aswg_envelopeDistance(e, P, NULL) <= margins[k]) {
+        inm++;
+      } else if (fm < 0) {
+        fm = i;
+      }
+    }
+    cr_assert(inm >= in);
+    cr_assert_float_eq(share, (double)inm / nf, 1e-15, "margin %g m", margins[k]);
+    cr_assert_eq(first, fm);
+  }
+  cr_assert_eq(share, 1.0, "a 1 m margin takes in the whole path");
+  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 50, -1e-3), ASW_ERR_INVALID);
+  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 50, (double)NAN), ASW_ERR_INVALID);
   aswg_envelopeFree(e);
   aswg_envelopeFree(el);
 }
