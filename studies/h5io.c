@@ -20,10 +20,11 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "aswg.h"
 
-enum { kChunkBytes = 1 << 20, kMaxRank = 3 };
+enum { kChunkBytes = 1 << 20, kCompactBytes = 16 << 10, kMaxRank = 3 };
 
 void asws_h5Quiet(void) {
   // No library clean-up at exit: after a failed H5Fclose (a full disk) HDF5 1.10's own
@@ -227,23 +228,40 @@ static void makeGroups(hid_t f, const char* path) {
   }
 }
 
-// Chunked, shuffled, deflated (level > 0) creation property list with the output's fill.
+// Rows (cases) per chunk of a chunked dataset of shape dims (chunks of at most kChunkBytes).
+static hsize_t chunkRows(const aswsOutput* o, int rank, const hsize_t* dims) {
+  size_t row = asws_typeSize(o->type);
+  for (int k = 1; k < rank; k++) row *= dims[k];
+  hsize_t rows = row > 0 ? kChunkBytes / row : 1;
+  if (rows > dims[0]) rows = dims[0];
+  return rows < 1 ? 1 : rows;
+}
+
+// Whether a dataset of shape dims is stored compact (else chunked, filtered when level > 0).
+static int isCompact(const aswsOutput* o, int rank, const hsize_t* dims) {
+  size_t bytes = asws_typeSize(o->type);
+  for (int k = 0; k < rank; k++) bytes *= dims[k];
+  return bytes <= kCompactBytes;
+}
+
+// Creation property list with the output's fill: chunked, shuffled and deflated (level > 0),
+// or, for a dataset of at most kCompactBytes, compact (stored in its object header). A shard
+// holds dozens of per-case scalars of a few kB each: compression gains nothing on them, and
+// creating a chunked, filtered dataset costs the writer about ten times more.
 static hid_t chunkedDcpl(const aswsOutput* o, int rank, const hsize_t* dims, int level) {
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-  hsize_t chunk[kMaxRank];
-  size_t row = asws_typeSize(o->type);
-  for (int k = 1; k < rank; k++) {
-    chunk[k] = dims[k];
-    row *= dims[k];
-  }
-  hsize_t rows = row > 0 ? kChunkBytes / row : 1;
-  if (rows < 1) rows = 1;
-  if (rows > dims[0]) rows = dims[0];
-  if (rows < 1) rows = 1;
-  chunk[0] = rows;
-  H5Pset_chunk(dcpl, rank, chunk);
   unsigned char fill[8];
   fillValue(o, fill);
+  if (isCompact(o, rank, dims)) {
+    H5Pset_layout(dcpl, H5D_COMPACT);
+    H5Pset_fill_value(dcpl, memType(o->type), fill);
+    H5Pset_fill_time(dcpl, H5D_FILL_TIME_IFSET);
+    return dcpl;
+  }
+  hsize_t chunk[kMaxRank];
+  for (int k = 1; k < rank; k++) chunk[k] = dims[k];
+  chunk[0] = chunkRows(o, rank, dims);
+  H5Pset_chunk(dcpl, rank, chunk);
   H5Pset_fill_value(dcpl, memType(o->type), fill);
   H5Pset_fill_time(dcpl, H5D_FILL_TIME_IFSET);
   if (level > 0) {
@@ -278,9 +296,98 @@ static void scatter(const aswsRecord* layout, int i, size_t nbytes, unsigned cha
   }
 }
 
+//------------------------------------------------------------------------------------------------
+// Packed chunks (shuffle + deflate outside the writer thread)
+
+// HDF5's shuffle filter (H5Zshuffle.c): byte j of element i goes to j * n + i; bytes beyond
+// the last whole element stay at the end.
+static void shuffleBytes(unsigned char* dst, const unsigned char* src, size_t nbytes, size_t esize) {
+  if (esize <= 1) {
+    memcpy(dst, src, nbytes);
+    return;
+  }
+  const size_t n = nbytes / esize;
+  for (size_t j = 0; j < esize; j++) {
+    for (size_t i = 0; i < n; i++) dst[j * n + i] = src[i * esize + j];
+  }
+  memcpy(dst + n * esize, src + n * esize, nbytes - n * esize);
+}
+
+void asws_h5PackFree(aswsPacked* pk) {
+  if (!pk) return;
+  free(pk->buf);
+  free(pk->chunk);
+  memset(pk, 0, sizeof(*pk));
+}
+
+int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
+                     const unsigned char* recs, aswsPacked* pk) {
+  memset(pk, 0, sizeof(*pk));
+  pk->count = count;
+  // The chunks are written as the file's little-endian types: native byte order must be that.
+#if !defined(__BYTE_ORDER__) || __BYTE_ORDER__ != __ORDER_LITTLE_ENDIAN__
+  return 0;
+#endif
+  if (s->compression <= 0 || count <= 0) return 0;
+  const aswsOutput* o;
+  const int nout = asws_outputs(s, &o);
+  // Sizes first: every chunk's raw bytes and the worst case of deflate on them.
+  size_t cap = 0, maxraw = 0;
+  int nchunk = 0;
+  for (int i = 0; i < nout; i++) {
+    hsize_t dims[kMaxRank];
+    const int rank = shapeOf(s, &o[i], (hsize_t)count, dims);
+    if (isCompact(&o[i], rank, dims)) continue;
+    const hsize_t rows = chunkRows(&o[i], rank, dims);
+    const size_t raw = (size_t)rows * asws_typeSize(o[i].type) * asws_outputInner(s, &o[i]);
+    const int nc = (int)((dims[0] + rows - 1) / rows);
+    nchunk += nc;
+    cap += (size_t)nc * compressBound((uLong)raw);
+    if (raw > maxraw) maxraw = raw;
+  }
+  if (nchunk == 0) return 0;
+  pk->buf = malloc(cap);
+  pk->chunk = malloc(sizeof(aswsPackedChunk) * (size_t)nchunk);
+  unsigned char* raw = malloc(2 * maxraw);
+  if (!pk->buf || !pk->chunk || !raw) {
+    free(raw);
+    asws_h5PackFree(pk);
+    return -1;
+  }
+  unsigned char* shuf = raw + maxraw;
+  size_t used = 0;
+  for (int i = 0; i < nout; i++) {
+    hsize_t dims[kMaxRank];
+    const int rank = shapeOf(s, &o[i], (hsize_t)count, dims);
+    if (isCompact(&o[i], rank, dims)) continue;
+    const hsize_t rows = chunkRows(&o[i], rank, dims);
+    const size_t es = asws_typeSize(o[i].type), nb = es * asws_outputInner(s, &o[i]);
+    unsigned char fill[8];
+    fillValue(&o[i], fill);
+    for (hsize_t r0 = 0; r0 < dims[0]; r0 += rows) {
+      // A chunk is always whole: the rows past the dataset's end hold the fill value.
+      const hsize_t have = dims[0] - r0 < rows ? dims[0] - r0 : rows;
+      gather(layout, i, nb, recs + (size_t)r0 * layout->bytes, (int)have, raw);
+      for (size_t b = (size_t)have * nb; b < (size_t)rows * nb; b += es) memcpy(raw + b, fill, es);
+      const size_t rawn = (size_t)rows * nb;
+      shuffleBytes(shuf, raw, rawn, es);
+      uLongf zn = (uLongf)(cap - used);
+      if (compress2(pk->buf + used, &zn, shuf, (uLong)rawn, s->compression) != Z_OK) {
+        free(raw);
+        asws_h5PackFree(pk);
+        return -1;
+      }
+      pk->chunk[pk->nchunk++] = (aswsPackedChunk){i, r0, used, (size_t)zn};
+      used += zn;
+    }
+  }
+  free(raw);
+  return 0;
+}
+
 int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* dir,
                       int64_t shard, int64_t first, int count, const unsigned char* recs,
-                      int complete, char* msg, size_t cap) {
+                      int complete, const aswsPacked* pk, char* msg, size_t cap) {
   char name[64], path[2048], tmp[2100];
   asws_shardName(name, sizeof(name), shard);
   snprintf(path, sizeof(path), "%s/%s", dir, name);
@@ -317,12 +424,23 @@ int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* 
     hsize_t dims[kMaxRank];
     int rank = shapeOf(s, &o[i], (hsize_t)count, dims);
     size_t nb = asws_typeSize(o[i].type) * asws_outputInner(s, &o[i]);
-    gather(layout, i, nb, recs, count, col);
     makeGroups(f, o[i].path);
     hid_t sp = H5Screate_simple(rank, dims, NULL);
     hid_t dcpl = chunkedDcpl(&o[i], rank, dims, s->compression);
     hid_t d = H5Dcreate2(f, o[i].path, fileType(o[i].type), sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
-    ok = d >= 0 && H5Dwrite(d, memType(o[i].type), H5S_ALL, H5S_ALL, H5P_DEFAULT, col) >= 0;
+    ok = d >= 0;
+    int packed = 0;
+    for (int k = 0; ok && pk && pk->count == count && k < pk->nchunk; k++) {
+      if (pk->chunk[k].out != i) continue;
+      // Filter mask 0: every filter of the pipeline (shuffle, deflate) was applied.
+      hsize_t off[kMaxRank] = {pk->chunk[k].row0, 0, 0};
+      ok = H5Dwrite_chunk(d, H5P_DEFAULT, 0, off, pk->chunk[k].n, pk->buf + pk->chunk[k].off) >= 0;
+      packed = 1;
+    }
+    if (ok && !packed) {
+      gather(layout, i, nb, recs, count, col);
+      ok = H5Dwrite(d, memType(o[i].type), H5S_ALL, H5S_ALL, H5P_DEFAULT, col) >= 0;
+    }
     if (d >= 0) H5Dclose(d);
     H5Pclose(dcpl);
     H5Sclose(sp);

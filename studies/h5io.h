@@ -5,6 +5,8 @@
 #ifndef ASW_H5IO_H
 #define ASW_H5IO_H
 
+#include <hdf5.h>
+
 #include "study.h"
 
 // What the results index records about the run (root attributes).
@@ -21,12 +23,36 @@ typedef struct aswsProv_ {
 // Silence HDF5's own error printing (messages come from h5_lastError).
 void asws_h5Quiet(void);
 
+// The compressed chunks of a shard's filtered datasets (shuffle + deflate, byte for byte what
+// HDF5's own filters would write), made by asws_h5PackShard. It calls no HDF5 function, so a
+// worker thread can do it and the writer only stores the chunks (H5Dwrite_chunk): the
+// compression, most of a shard's writing cost, then leaves the writer thread.
+typedef struct aswsPackedChunk_ {
+  int out;        // output index
+  hsize_t row0;   // first case of the chunk
+  size_t off, n;  // bytes in aswsPacked.buf
+} aswsPackedChunk;
+
+typedef struct aswsPacked_ {
+  int count;                // cases of the shard it was made for
+  unsigned char* buf;       // the compressed chunks
+  aswsPackedChunk* chunk;
+  int nchunk;
+} aswsPacked;
+
+// Pack the filtered datasets of count records recs. 0, or -1 when out of memory (pk is then
+// empty and the writer compresses as usual). Free with asws_h5PackFree.
+int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
+                     const unsigned char* recs, aswsPacked* pk);
+void asws_h5PackFree(aswsPacked* pk);
+
 // Write shard `shard` (cases first .. first+count-1, records recs[count]) into
 // dir/shards/shard_NNNNNN.h5: written to a .tmp name, fsynced, renamed, directory fsynced.
-// complete = every case of the shard has a status. Returns 0 or fills msg and returns -1.
+// complete = every case of the shard has a status. pk (nullable): the chunks of its filtered
+// datasets, packed from these very records. Returns 0 or fills msg and returns -1.
 int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* dir,
                       int64_t shard, int64_t first, int count, const unsigned char* recs,
-                      int complete, char* msg, size_t cap);
+                      int complete, const aswsPacked* pk, char* msg, size_t cap);
 
 // Read a published shard back into recs[count] (records laid out by `layout`). Checks the
 // shard's attributes against the study (sha, first case, count). Returns 0, or -1 (msg).

@@ -183,6 +183,8 @@ typedef struct Shard_ {
   int expect, got;    // cases to compute in this session, computed so far
   int has_old;        // a partial shard on disk holds some of its cases
   unsigned char* recs;
+  aswsPacked pk;      // its compressed chunks, when packed (by the worker that completed it)
+  int packed;
   struct Shard_* next;
 } Shard;
 
@@ -219,7 +221,8 @@ typedef struct Run_ {
   int64_t filtered;                  // of those, cases filtered by the reach envelope
   int ifilt;                         // output index of /cases/reach_filtered (-1: none)
   int64_t published;                 // cases in written shards (this session)
-  double write_s;
+  double write_s;      // elapsed time in writeShard [s]
+  double write_cpu_s;  // the writer thread's CPU time in writeShard [s]
   char err[1024];
   // Progress.
   double t0, last_print, last_status, rate_ewma, last_rate_t;
@@ -416,7 +419,7 @@ static int writeShard(Run* r, Shard* sh, int* complete_out) {
   *complete_out = complete;
   char msg[1000] = "";
   int rc = asws_h5WriteShard(r->s, &r->layout, r->dir, sh->index, sh->first, sh->count, sh->recs,
-                             complete, msg, sizeof(msg));
+                             complete, sh->packed ? &sh->pk : NULL, msg, sizeof(msg));
   if (rc != 0) {
     pthread_mutex_lock(&r->mu);
     if (!r->err[0]) snprintf(r->err, sizeof(r->err), "%s", msg);
@@ -428,10 +431,20 @@ static int writeShard(Run* r, Shard* sh, int* complete_out) {
 }
 
 static void releaseShard(Run* r, Shard* sh) {
+  asws_h5PackFree(&sh->pk);
+  sh->packed = 0;
   sh->next = r->pool;
   r->pool = sh;
   r->nbuf--;
   pthread_cond_broadcast(&r->cv_space);
+}
+
+// CPU time of the calling thread [s]: the writer's own work, without the time the workers hold
+// the cores (elapsed time in the writer counts both).
+static double threadCpu_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static void* writerMain(void* arg) {
@@ -451,11 +464,12 @@ static void* writerMain(void* arg) {
     Shard* sh = r->ready;
     r->ready = sh->next;
     pthread_mutex_unlock(&r->mu);
-    double t = now_s();
+    double t = now_s(), tc = threadCpu_s();
     int complete = 0;
     int rc = r->abort ? -1 : writeShard(r, sh, &complete);
     pthread_mutex_lock(&r->mu);
     r->write_s += now_s() - t;
+    r->write_cpu_s += threadCpu_s() - tc;
     if (rc == 0) r->published += sh->got;
     releaseShard(r, sh);
     progress(r, 0);
@@ -466,11 +480,12 @@ static void* writerMain(void* arg) {
     Shard* sh = r->open;
     r->open = sh->next;
     pthread_mutex_unlock(&r->mu);
-    double t = now_s();
+    double t = now_s(), tc = threadCpu_s();
     int complete = 0;
     int rc = writeShard(r, sh, &complete);
     pthread_mutex_lock(&r->mu);
     r->write_s += now_s() - t;
+    r->write_cpu_s += threadCpu_s() - tc;
     if (rc == 0) r->published += sh->got;
     releaseShard(r, sh);
   }
@@ -553,11 +568,19 @@ static void deliver(Run* r, int64_t shard, int64_t c, const aswsRecord* rec, int
   r->count[status]++;
   if (r->ifilt >= 0 && rec->buf[r->layout.off[r->ifilt]]) r->filtered++;
   if (sh->got == sh->expect) {
-    // Unlink from open, append to ready (FIFO keeps shards in order).
+    // Unlink from open: no other worker touches it now.
     for (link = &r->open; *link && *link != sh; link = &(*link)->next) {
     }
     if (*link) *link = sh->next;
     sh->next = NULL;
+    if (!sh->has_old) {
+      // Compress its filtered datasets here, outside the lock, so that the writer thread only
+      // stores the chunks. (A shard merged with an older partial one is left to the writer.)
+      pthread_mutex_unlock(&r->mu);
+      sh->packed = asws_h5PackShard(r->s, &r->layout, sh->count, sh->recs, &sh->pk) == 0;
+      pthread_mutex_lock(&r->mu);
+    }
+    // Append to ready (FIFO keeps shards in order).
     Shard** tail = &r->ready;
     while (*tail) tail = &(*tail)->next;
     *tail = sh;
@@ -999,6 +1022,7 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep) {
   rep->frames = r.frames;
   rep->wall_s = now_s() - r.t0;
   rep->write_s = r.write_s;
+  rep->write_cpu_s = r.write_cpu_s;
   rep->signal = sig;
   memcpy(rep->status_count, r.count, sizeof(r.count));
   rep->filtered = r.filtered;

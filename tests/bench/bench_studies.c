@@ -4,6 +4,7 @@
 // /proc/self/status) is its own: cases/s and frames/s with 1 and 2 threads, the scaling, the
 // peak memory against the number of cases (target: flat), and the share of the wall time the
 // writer thread spends writing shards (target <= 5 %).
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,7 +16,7 @@
 void bench_studies(void);
 
 typedef struct {
-  double wall, write, cases, frames, hwm_mb;
+  double wall, write, write_cpu, cases, frames, hwm_mb;
   int rc;
 } Result;
 
@@ -55,6 +56,7 @@ static void runChild(const char* study, int threads, long cases, int fd) {
     r.rc = asws_run(&s, &o, &rep);
     r.wall = rep.wall_s;
     r.write = rep.write_s;
+    r.write_cpu = rep.write_cpu_s;
     r.cases = (double)rep.computed;
     r.frames = (double)rep.frames;
     r.hwm_mb = vmHWM();
@@ -70,7 +72,44 @@ static void runChild(const char* study, int threads, long cases, int fd) {
   _exit(0);
 }
 
-static Result measure(const char* study, int threads, long cases) {
+// The hardware's own scaling, for comparison: the same cases computed by a plain OpenMP loop
+// (asws_runCase, dynamic schedule), nothing stored.
+static void plainChild(const char* study, int threads, long cases, int fd) {
+  Result r;
+  memset(&r, 0, sizeof(r));
+  const char* rootenv = getenv("ASW_ROOT");
+  char models[1024];
+  snprintf(models, sizeof(models), "%s/engine/models", rootenv ? rootenv : ".");
+  aswsStudy s;
+  aswError err;
+  r.rc = -1;
+  if (asws_loadStudy(&s, study, models, &err) == ASW_OK) {
+    const double t0 = omp_get_wtime();
+#pragma omp parallel num_threads(threads)
+    {
+      aswData* d = asw_makeData(&s.subjects[0].model);
+      aswsRecord rec;
+      const int ok = d && asws_recordInit(&rec, &s) == ASW_OK;
+#pragma omp for schedule(dynamic, 1)
+      for (long c = 0; c < cases; c++) {
+        if (ok) asws_runCase(&s, d, c, &rec);
+      }
+      if (ok) asws_recordFree(&rec);
+      asw_freeData(d);
+    }
+    r.wall = omp_get_wtime() - t0;
+    r.cases = (double)cases;
+    r.rc = 0;
+    asws_freeStudy(&s);
+  }
+  ssize_t w = write(fd, &r, sizeof(r));
+  (void)w;
+  _exit(0);
+}
+
+// Run child(study, threads, cases, fd) in a child process and read its Result from the pipe.
+static Result inChild(void (*child)(const char*, int, long, int), const char* study, int threads,
+                      long cases) {
   Result r;
   memset(&r, 0, sizeof(r));
   r.rc = -1;
@@ -80,7 +119,7 @@ static Result measure(const char* study, int threads, long cases) {
   pid_t pid = fork();
   if (pid == 0) {
     close(p[0]);
-    runChild(study, threads, cases, p[1]);
+    child(study, threads, cases, p[1]);
   }
   close(p[1]);
   if (pid > 0 && read(p[0], &r, sizeof(r)) != (ssize_t)sizeof(r)) r.rc = -1;
@@ -89,38 +128,82 @@ static Result measure(const char* study, int threads, long cases) {
   return r;
 }
 
+static Result measure(const char* study, int threads, long cases) {
+  return inChild(runChild, study, threads, cases);
+}
+
+static Result measurePlain(const char* study, int threads, long cases) {
+  return inChild(plainChild, study, threads, cases);
+}
+
+static int cmpD(const void* a, const void* b) {
+  double x = *(const double*)a, y = *(const double*)b;
+  return (x > y) - (x < y);
+}
+
+static double median3(double a, double b, double c) {
+  double v[3] = {a, b, c};
+  qsort(v, 3, sizeof(double), cmpD);
+  return v[1];
+}
+
 void bench_studies(void) {
+  enum { REPS = 3 };
   const char* rootenv = getenv("ASW_ROOT");
   char study[1024];
   snprintf(study, sizeof(study), "%s/studies/overnight.yaml", rootenv ? rootenv : ".");
-  const long n = 1500;
-  printf("\n== study runner: the first %ld cases of studies/overnight.yaml (101 frames each)\n", n);
-  Result r1 = measure(study, 1, n);
-  Result r2 = measure(study, 2, n);
-  if (r1.rc < 0 || r2.rc < 0) {
-    printf("study runner: the runs failed (rc %d, %d)\n", r1.rc, r2.rc);
-    return;
-  }
-  printf("  -j1: %6.1f cases/s %8.0f frames/s  wall %.1f s  writer busy %.2f%% of wall  peak %.0f MB\n",
-         r1.cases / r1.wall, r1.frames / r1.wall, r1.wall, 100 * r1.write / r1.wall, r1.hwm_mb);
-  printf("  -j2: %6.1f cases/s %8.0f frames/s  wall %.1f s  writer busy %.2f%% of wall  peak %.0f MB\n",
-         r2.cases / r2.wall, r2.frames / r2.wall, r2.wall, 100 * r2.write / r2.wall, r2.hwm_mb);
-  printf("  scaling -j2 / -j1, whole runs: %.2fx\n", (r2.cases / r2.wall) / (r1.cases / r1.wall));
-  // The whole-run figure includes fixed, serial costs (loading, the manifest, building the
+  const long n = 3000;
+  printf("\n== study runner: the first %ld cases of studies/overnight.yaml (101 frames each);\n"
+         "   -j1 and -j2 interleaved %d times, medians (single runs vary by 10-20 %% here)\n",
+         n, REPS);
+  // The whole-run figures include fixed, serial costs (loading, the manifest, building the
   // results index over all of the study's 1240 shards) that an overnight run pays once; the
-  // cases themselves are what scales. Measure the fixed part with a 2-case run and take it out.
-  Result f1 = measure(study, 1, 2), f2 = measure(study, 2, 2);
-  if (f1.rc >= 0 && f2.rc >= 0 && r1.wall > f1.wall && r2.wall > f2.wall) {
-    double c1 = (r1.cases - f1.cases) / (r1.wall - f1.wall);
-    double c2 = (r2.cases - f2.cases) / (r2.wall - f2.wall);
-    printf("  fixed cost of a run (2-case runs): %.2f s (-j1), %.2f s (-j2)\n", f1.wall, f2.wall);
-    printf("  scaling -j2 / -j1 of the case computation: %.2fx (target >= 1.9x on 2 cores)\n",
-           c2 / c1);
+  // cases themselves are what scales. The fixed part is measured with 2-case runs and taken out.
+  Result r[2][REPS], f[2][REPS];
+  double rate[2][REPS], comp[2][REPS], wr[2][REPS], wc[2][REPS], fx[2][REPS], plain[2][REPS];
+  for (int k = 0; k < REPS; k++) {
+    for (int t = 0; t < 2; t++) {
+      Result pl = measurePlain(study, t + 1, n / 2);
+      plain[t][k] = pl.rc == 0 ? pl.cases / pl.wall : 0;
+      r[t][k] = measure(study, t + 1, n);
+      f[t][k] = measure(study, t + 1, 2);
+      if (r[t][k].rc < 0 || f[t][k].rc < 0 || !(r[t][k].wall > f[t][k].wall)) {
+        printf("study runner: the runs failed (rc %d, %d)\n", r[t][k].rc, f[t][k].rc);
+        return;
+      }
+      rate[t][k] = r[t][k].cases / r[t][k].wall;
+      comp[t][k] = (r[t][k].cases - f[t][k].cases) / (r[t][k].wall - f[t][k].wall);
+      wr[t][k] = 100 * r[t][k].write / r[t][k].wall;
+      wc[t][k] = 100 * r[t][k].write_cpu / r[t][k].wall;
+      fx[t][k] = f[t][k].wall;
+    }
   }
+  // Writer share: elapsed time in the shard writes (on 2 cores at -j2 the writer shares them
+  // with both workers, so this includes time it waits for a core) and its own CPU time.
+  double med[2];
+  for (int t = 0; t < 2; t++) {
+    med[t] = median3(comp[t][0], comp[t][1], comp[t][2]);
+    const double rt = median3(rate[t][0], rate[t][1], rate[t][2]);
+    printf("  -j%d: %6.1f cases/s %8.0f frames/s (whole runs)  writer busy %.2f%% of wall (CPU "
+           "%.2f%%)  peak %.0f MB\n",
+           t + 1, rt, rt * r[t][0].frames / r[t][0].cases, median3(wr[t][0], wr[t][1], wr[t][2]),
+           median3(wc[t][0], wc[t][1], wc[t][2]), r[t][0].hwm_mb);
+    printf("       case computation %.1f cases/s (runs: %.1f, %.1f, %.1f); fixed cost %.2f s\n",
+           med[t], comp[t][0], comp[t][1], comp[t][2], median3(fx[t][0], fx[t][1], fx[t][2]));
+  }
+  printf("  scaling -j2 / -j1, whole runs: %.2fx\n",
+         median3(rate[1][0], rate[1][1], rate[1][2]) / median3(rate[0][0], rate[0][1], rate[0][2]));
+  const double p1 = median3(plain[0][0], plain[0][1], plain[0][2]);
+  const double p2 = median3(plain[1][0], plain[1][1], plain[1][2]);
+  printf("  scaling -j2 / -j1 of the case computation: %.2fx (target >= 1.9x on 2 cores)\n",
+         med[1] / med[0]);
+  printf("  reference, a plain OpenMP loop over the first %ld cases (nothing stored): %.1f / %.1f "
+         "cases/s, scaling %.2fx; the runner's scaling relative to it: %.2f\n",
+         n / 2, p1, p2, p2 / p1, (med[1] / med[0]) / (p2 / p1));
   printf("  peak memory against cases (-j2):");
   const long sizes[3] = {250, 750, 1500};
   for (int i = 0; i < 3; i++) {
-    Result m = i == 2 ? r2 : measure(study, 2, sizes[i]);
+    Result m = measure(study, 2, sizes[i]);
     printf("  %ld: %.0f MB", sizes[i], m.hwm_mb);
   }
   printf("  (target: flat)\n");

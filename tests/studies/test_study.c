@@ -377,3 +377,95 @@ Test(caserun, independent_of_previous_cases) {
   asw_freeData(d);
   asws_freeStudy(&s);
 }
+
+//------------------------------------------------------------------------------------------------
+// Shards whose filtered datasets were compressed outside the writer (asws_h5PackShard, stored
+// by H5Dwrite_chunk) read back exactly like shards HDF5 compressed itself: 40 real case
+// records of a study with per-frame activation envelopes (3 chunks of 13 cases each, the last
+// one past the shard's end, filled), at two compression levels.
+
+#include <hdf5.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "h5io.h"
+
+Test(shards, packed_chunks_read_back_exactly, .timeout = 120) {
+  aswsStudy s;
+  load(&s,
+       "study: p\n"
+       "task: {turn: {from_deg: 0, to_deg: 180, duration_s: 8}, rate_hz: 100}\n"
+       "cockpit: {knob_angle_deg: [-120, -90, -60, -30]}\n"
+       "store: {envelope: frames}\n");
+  enum { N = 40 };
+  aswData* d = asw_makeData(&s.subjects[0].model);
+  aswsRecord r;
+  cr_assert_eq(asws_recordInit(&r, &s), ASW_OK);
+  unsigned char* recs = malloc(r.bytes * N);
+  unsigned char* back = malloc(r.bytes * N);
+  cr_assert(recs && back);
+  // Four computed cases, each repeated with its case id changed: real envelopes, 40 records.
+  const int icase = asws_outputIndex(&s, "/cases/case_id");
+  for (int c = 0; c < N; c++) {
+    if (c < 4) asws_runCase(&s, d, c, &r);
+    if (c >= 4) memcpy(r.buf, recs + (size_t)(c % 4) * r.bytes, r.bytes);
+    *(int64_t*)(r.buf + r.off[icase]) = c;
+    memcpy(recs + (size_t)c * r.bytes, r.buf, r.bytes);
+  }
+  asws_h5Quiet();
+  char dir[] = "/tmp/armsweep-pack-XXXXXX", sub[128], path[256], msg[600];
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(sub, sizeof(sub), "%s/shards", dir);
+  cr_assert_eq(mkdir(sub, 0755), 0);
+  const int levels[2] = {1, 6};
+  for (int l = 0; l < 2; l++) {
+    s.compression = levels[l];
+    aswsPacked pk;
+    cr_assert_eq(asws_h5PackShard(&s, &r, N, recs, &pk), 0);
+    cr_assert_gt(pk.nchunk, 2, "the envelope spans several chunks (%d)", pk.nchunk);
+    for (int packed = 0; packed < 2; packed++) {
+      const int64_t shard = 2 * l + packed;
+      cr_assert_eq(asws_h5WriteShard(&s, &r, dir, shard, shard * N, N, recs, 1,
+                                     packed ? &pk : NULL, msg, sizeof(msg)),
+                   0, "%s", msg);
+      char name[64];
+      asws_shardName(name, sizeof(name), shard);
+      snprintf(path, sizeof(path), "%s/%s", dir, name);
+      memset(back, 0xA5, r.bytes * N);
+      cr_assert_eq(asws_h5ReadShard(&s, &r, path, shard * N, N, back, msg, sizeof(msg)), 0, "%s",
+                   msg);
+      const aswsOutput* o;
+      const int nout = asws_outputs(&s, &o);
+      for (int c = 0; c < N; c++) {
+        for (int i = 0; i < nout; i++) {
+          const size_t nb = asws_typeSize(o[i].type) * asws_outputInner(&s, &o[i]);
+          const size_t at = (size_t)c * r.bytes + r.off[i];
+          cr_assert(memcmp(back + at, recs + at, nb) == 0, "level %d, %s: case %d, %s differs",
+                    levels[l], packed ? "packed" : "HDF5-compressed", c, o[i].path);
+        }
+      }
+      // Both files carry the same filter pipeline on the envelope.
+      hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+      hid_t ds = H5Dopen2(f, "/envelope/activation", H5P_DEFAULT);
+      hid_t dcpl = H5Dget_create_plist(ds);
+      cr_assert_eq(H5Pget_nfilters(dcpl), 2);
+      H5Pclose(dcpl);
+      H5Dclose(ds);
+      H5Fclose(f);
+    }
+    asws_h5PackFree(&pk);
+  }
+  s.compression = 0;  // nothing to pack without compression
+  aswsPacked none;
+  cr_assert_eq(asws_h5PackShard(&s, &r, N, recs, &none), 0);
+  cr_assert_eq(none.nchunk, 0);
+  asws_h5PackFree(&none);
+  char cmd[300];
+  snprintf(cmd, sizeof(cmd), "rm -rf '%s'", dir);
+  cr_assert_eq(system(cmd), 0);
+  free(recs);
+  free(back);
+  asws_recordFree(&r);
+  asw_freeData(d);
+  asws_freeStudy(&s);
+}
