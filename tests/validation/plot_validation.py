@@ -94,7 +94,7 @@ def fig_reactions(d, path, title):
         ax.set_xlabel("time [s] (dotted: t = 4 s, wheel at 90 deg, hand at the top)")
     fig.suptitle(title, fontsize=11)
     fig.tight_layout(rect=(0, 0, 1, 0.98))
-    fig.savefig(path)
+    fig.savefig(path, metadata={"Date": None})  # no time stamp: reproducible files
     plt.close(fig)
 
 
@@ -120,7 +120,7 @@ def fig_activations(d, path, title):
     ax.legend(fontsize=7, ncol=3, loc="upper left")
     ax.set_title(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, metadata={"Date": None})  # no time stamp: reproducible files
     plt.close(fig)
 
 
@@ -148,7 +148,7 @@ def fig_capacity(runs, path):
     axs[1].legend(fontsize=7)
     axs[1].grid(alpha=0.3, which="both")
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, metadata={"Date": None})  # no time stamp: reproducible files
     plt.close(fig)
 
 
@@ -189,7 +189,7 @@ def fig_moment_arms(paper, corr, path):
     fig.suptitle("Elbow moment arms, arm hanging, mid-pronation (armsweep muscles --joint elbow)",
                  fontsize=10)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, metadata={"Date": None})  # no time stamp: reproducible files
     plt.close(fig)
 
 
