@@ -15,8 +15,10 @@ struct aswData_ {
   aswPose prev, prev2, prev3, prev4;  // the last four converged postures (warm counts them)
   aswNum prev_theta, prev2_theta, prev3_theta, prev4_theta;  // their wheel angles [rad]
   aswNum Bred[4];         // last reduced Hessian (2 x 2)
-  aswNum P[ASW_NDOF * ASW_NDOF];  // its curvature, factored: Z (7 x 2) then B (2 x 2)
+  aswNum P[ASW_NDOF * ASW_NDOF];  // its curvature, factored: Z (7 x 2) then B (2 x 2), then
+                                  // K Z (2 x 7, row r = K Z[:, r]) when haveKZ
   int haveP;              // P is valid for the warm start
+  int haveKZ;             // P holds K Z of the last solution (asw_solveFrame's derivatives)
   // Statistics since the last reset.
   long evals;             // kinematic evaluations
   long frames;

@@ -204,12 +204,13 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
   }
 
   // Muscles: active capacity F0 f1 f2 per unit activation and passive force F0 f3.
-  aswNum r[ASW_NDOF];
+  aswNum r[ASW_NDOF], mu[ASW_NDOF][3];
   memcpy(r, tdyn, sizeof(r));
+  aswm_jointMoments(&P->k, mu);
   for (int i = 0; i < n; i++) {
     aswNum arm[ASW_NDOF];
     aswm_path(m, &P->k.b, i, &P->paths[i]);
-    aswm_arms(m, &P->k, i, &P->paths[i], arm);
+    aswm_arms(m, &P->k, (const aswNum(*)[3])mu, i, &P->paths[i], arm);
     P->length[i] = P->paths[i].l;
     P->vel[i] = aswm_velocity(m, &P->k.b, (const aswNum(*)[3])f->vel,
                               (const aswNum(*)[3])f->omega, i, &P->paths[i]);

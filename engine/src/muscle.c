@@ -54,19 +54,27 @@ void aswm_path(const aswModel* m, const aswBodies* b, int i, aswMusPath* mp) {
   mp->l = aswu_normalize3(mp->e);
 }
 
-void aswm_arms(const aswModel* m, const aswKin* k, int i, const aswMusPath* mp,
-               aswNum arm[ASW_NDOF]) {
-  // dl/dx_j = e . (v1_j - v0_j), with v_j = axis_j x (p - org_j) for a point on a body that
-  // coordinate j moves (bodies aswk_firstBody[j] .. hand), zero otherwise.
+void aswm_jointMoments(const aswKin* k, aswNum mu[ASW_NDOF][3]) {
+  for (int j = 0; j < ASW_NDOF; j++) aswu_cross3(mu[j], k->org[j], k->axis[j]);
+}
+
+void aswm_arms(const aswModel* m, const aswKin* k, const aswNum mu[ASW_NDOF][3], int i,
+               const aswMusPath* mp, aswNum arm[ASW_NDOF]) {
+  // dl/dx_j = e . (v1_j - v0_j), v_j = axis_j x p + mu_j the velocity of an end point that
+  // coordinate j moves (bodies aswk_firstBody[j] .. hand), zero otherwise. e . (axis x p) =
+  // axis . (p x e). A coordinate that moves both ends moves the muscle rigidly: it adds
+  // axis . ((p1 - p0) x e) = 0, so only coordinates that move exactly one end count.
+  aswNum c[2][3];
+  aswu_cross3(c[0], mp->p[0], mp->e);
+  aswu_cross3(c[1], mp->p[1], mp->e);
+  const int b0 = m->mus[i].body[0], b1 = m->mus[i].body[1];
   for (int j = 0; j < ASW_NDOF; j++) {
+    const int m0 = b0 >= aswk_firstBody[j], m1 = b1 >= aswk_firstBody[j];  // trunk: -1
     aswNum dl = 0;
-    for (int end = 0; end < 2; end++) {
-      int body = m->mus[i].body[end];
-      if (body < aswk_firstBody[j]) continue;  // trunk (-1) or a body proximal of joint j
-      aswNum d[3], v[3];
-      aswu_sub3(d, mp->p[end], k->org[j]);
-      aswu_cross3(v, k->axis[j], d);
-      dl += (end ? 1 : -1) * aswu_dot3(mp->e, v);
+    if (m1 != m0) {
+      const int end = m1 ? 1 : 0;
+      dl = aswu_dot3(k->axis[j], c[end]) + aswu_dot3(mu[j], mp->e);
+      if (!m1) dl = -dl;
     }
     arm[j] = -dl;
   }
@@ -90,11 +98,13 @@ aswNum aswm_velocity(const aswModel* m, const aswBodies* b, const aswNum vel[][3
 
 void asw_muscleGeometry(const aswModel* m, const aswPose* p, aswNum* length, aswNum* arm) {
   aswKin k;
+  aswNum mu[ASW_NDOF][3];
   aswk_forward(m, p, &k);
+  aswm_jointMoments(&k, mu);
   for (int i = 0; i < m->nmus; i++) {
     aswMusPath mp;
     aswm_path(m, &k.b, i, &mp);
     if (length) length[i] = mp.l;
-    if (arm) aswm_arms(m, &k, i, &mp, arm + i * ASW_NDOF);
+    if (arm) aswm_arms(m, &k, (const aswNum(*)[3])mu, i, &mp, arm + i * ASW_NDOF);
   }
 }

@@ -15,9 +15,14 @@ typedef struct aswMusPath_ {
 // Path of muscle i at body poses b.
 void aswm_path(const aswModel* m, const aswBodies* b, int i, aswMusPath* mp);
 
-// Moment arms r_j = -dl/dx_j of muscle i (7 joint coordinates) [m per rad].
-void aswm_arms(const aswModel* m, const aswKin* k, int i, const aswMusPath* mp,
-               aswNum arm[ASW_NDOF]);
+// Moments mu_j = org_j x axis_j of the joint axes about the origin [m], once per posture: the
+// velocity of a point p moved by coordinate j at unit rate is axis_j x p + mu_j.
+void aswm_jointMoments(const aswKin* k, aswNum mu[ASW_NDOF][3]);
+
+// Moment arms r_j = -dl/dx_j of muscle i (7 joint coordinates) [m per rad]; mu from
+// aswm_jointMoments of the same kinematics.
+void aswm_arms(const aswModel* m, const aswKin* k, const aswNum mu[ASW_NDOF][3], int i,
+               const aswMusPath* mp, aswNum arm[ASW_NDOF]);
 
 // Lengthening velocity of muscle i [m/s] from the body velocities (vel, omega per body).
 aswNum aswm_velocity(const aswModel* m, const aswBodies* b, const aswNum vel[][3],

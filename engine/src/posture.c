@@ -208,10 +208,11 @@ static int restore(const aswModel* m, const Target* tg, aswPose* p, int maxit, l
 }
 
 // Null-space SQP from pose p (modified in place).
-// Pio (7 x 7, nullable): curvature Z B Z^T carried between calls; *haveP tells whether it is
-// valid on entry and is set on exit.
+// Pio (7 x 7, nullable): curvature carried between calls (layout of aswData.P); *haveP tells
+// whether it is valid on entry and is set on exit. useKZ: Pio also holds K Z of the previous
+// solution (aswData.haveKZ), from which the first step's cross term is taken.
 static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPose* p,
-                SqpInfo* info, long* evals, aswNum* Pio, int* havePio, Eval* eout) {
+                SqpInfo* info, long* evals, aswNum* Pio, int* havePio, int useKZ, Eval* eout) {
   const aswNum hfd = 1e-6;  // differencing step for the reduced Hessian [rad]
   Eval e, ep;
   aswNullSpace ns;
@@ -312,7 +313,20 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
     // undo most of the null-space step. One difference of the analytic gradient along p_y.
     aswNum rgc[2] = {rg[0], rg[1]};
     aswNum pyn = norm(py, ASW_NDOF);
-    if (it == 0 && pyn > 1e-13 && pyn < 1e-2) {
+    if (it == 0 && pyn > 1e-13 && pyn < 1e-2 && useKZ && haveP && !fresh) {
+      // From the previous solution's K Zp, carried to this null space like B: Z^T K p_y =
+      // (Z^T Zp) (K Zp)^T p_y, up to terms of the order of the step between the frames times
+      // |p_y|, which the predictor keeps small. Saves the evaluation below.
+      const aswNum *Zp = P, *KZp = P + 2 * ASW_NDOF + 4;
+      aswNum w[2] = {0, 0}, T[4] = {0, 0, 0, 0};
+      for (int i = 0; i < ASW_NDOF; i++) {
+        for (int a = 0; a < 2; a++) {
+          w[a] += KZp[a * ASW_NDOF + i] * py[i];
+          for (int r = 0; r < 2; r++) T[r * 2 + a] += ASWN_Z(&ns, i, r) * Zp[i * 2 + a];
+        }
+      }
+      for (int r = 0; r < 2; r++) rgc[r] += T[r * 2] * w[0] + T[r * 2 + 1] * w[1];
+    } else if (it == 0 && pyn > 1e-13 && pyn < 1e-2) {
       if (!(!haveP || lastStep > 1e-3)) lagGrad(&e, lam, gl);
       aswPose pj = *p;
       aswk_step(&pj, py);
@@ -450,7 +464,7 @@ static int coldStart(const aswModel* m, const aswOption* opt, const Target* tg, 
           if (!restore(m, tg, &p, 60, evals)) continue;
           *feasible = 1;
           SqpInfo info;
-          sqp(m, opt, tg, &p, &info, evals, NULL, NULL, NULL);
+          sqp(m, opt, tg, &p, &info, evals, NULL, NULL, 0, NULL);
           *iters += info.iterations;
           if (!info.converged) continue;
           Eval e;
@@ -599,7 +613,8 @@ static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* op
   if (d->warm) {
     p = d->prev;
     predictPose(d, theta, &p);
-    sqp(m, opt, &tg, &p, &info, &d->evals, d->P, &d->haveP, &fin);
+    sqp(m, opt, &tg, &p, &info, &d->evals, d->P, &d->haveP, d->haveKZ, &fin);
+    d->haveKZ = 0;  // used once: asw_solveFrame renews it for the new solution
     f->iterations = info.iterations;
     solved = info.converged;
     if (solved && gripFlipped(&fin, &tg)) solved = 0;
@@ -706,7 +721,7 @@ static void nullSolve(const aswNullSpace* ns, const aswNum B[4], const aswNum py
 // First and second theta-derivatives of the posture at the converged pose p (evaluation e0),
 // as body rates per unit theta-rate: V (CoM velocity), W (angular velocity), and A, dW, the
 // accelerations at unit theta-rate and zero theta-acceleration. Also the exact reduced
-// Hessian (Z and B in Pout, the layout of aswData.P). 0 if the minimum is degenerate.
+// Hessian (Z, B and K Z in Pout, the layout of aswData.P). 0 if the minimum is degenerate.
 static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCockpit* c,
                            aswNum theta, const aswPose* p, const Eval* e0, aswNum V[][3],
                            aswNum W[][3], aswNum A[][3], aswNum dW[][3], aswNum* Pout,
@@ -746,6 +761,7 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   if (Pout) {
     memcpy(Pout, ns.Z, sizeof(aswNum) * 2 * ASW_NDOF);
     memcpy(Pout + 2 * ASW_NDOF, B, sizeof(B));
+    memcpy(Pout + 2 * ASW_NDOF + 4, KZ, sizeof(KZ));
   }
 
   // Tangent: G x' = -g_th; Z^T (K x' + G_th^T lam) = 0.
@@ -857,6 +873,7 @@ aswStatus asw_solveFrame(const aswModel* m, aswData* d, const aswOption* opt,
   // The exact reduced Hessian at this solution is the best curvature for the next frame.
   memcpy(d->P, Pex, sizeof(Pex));
   d->haveP = 1;
+  d->haveKZ = 1;
   memcpy(d->Bred, Pex + 2 * ASW_NDOF, sizeof(d->Bred));
   for (int k = 0; k < ASW_NBODY; k++) {
     for (int i = 0; i < 3; i++) {

@@ -293,6 +293,43 @@ Test(posture, frame_reports_stationarity) {
   cr_log_info("aswFrame.stationarity vs asw_checkStationarity: max difference %.3e", maxdiff);
 }
 
+// asw_solveFrame warm-starts from what its path derivatives leave behind (the exact reduced
+// Hessian and K Z, from which the next frame's first cross term comes): along the whole default
+// turn it must reach the same postures as the plain asw_solvePosture march, with Eq. 4 (body
+// coordinates) satisfied on every frame.
+Test(posture, solve_frame_reaches_the_same_postures) {
+  aswModel m;
+  fixture_paperKinematics(&m);
+  aswCockpit c;
+  asw_defaultCockpit(&c);
+  aswData *d1 = newData(&m), *d2 = newData(&m);
+  aswOption opt;
+  asw_defaultOption(&opt);
+  opt.check_stationarity = 1;
+  double dH = 0, da = 0, st = 0;
+  long it1 = 0, it2 = 0;
+  for (int i = 0; i < TURN_FRAMES; i++) {
+    double dth, ddth;
+    const double th = turnTheta(i, &dth, &ddth);
+    aswFrame f1, f2;
+    cr_assert_eq(asw_solveFrame(&m, d1, &opt, &c, th, dth, ddth, &f1), ASW_OK);
+    cr_assert_eq(asw_solvePosture(&m, d2, &opt, &c, th, &f2), ASW_OK);
+    cr_assert_eq(f1.status, f2.status, "frame %d: %s vs %s", i, asw_frameStatusName(f1.status),
+                 asw_frameStatusName(f2.status));
+    dH = fmax(dH, fabs(f1.H - f2.H));
+    for (int k = 0; k < ASW_NANGLE; k++) da = fmax(da, fabs(f1.alpha[k] - f2.alpha[k]));
+    st = fmax(st, f1.stationarity);
+    if (i > 0) it1 += f1.iterations, it2 += f2.iterations;
+  }
+  dropData(d1);
+  dropData(d2);
+  cr_log_info("asw_solveFrame vs asw_solvePosture, %d frames: max |dH| %.2e, max |d alpha| %.2e "
+              "rad, max Eq. 4 residual %.2e; iterations %ld vs %ld",
+              TURN_FRAMES, dH, da, st, it1, it2);
+  cr_assert(dH < 1e-10 && da < 1e-8, "postures differ: |dH| %.3e, |d alpha| %.3e", dH, da);
+  cr_assert(st < 1e-8, "Eq. 4 residual %.3e", st);
+}
+
 //------------------------------------------------------------------------------------------------
 // 5. Out of reach and bad input
 
