@@ -60,7 +60,7 @@ void aswu_qpDefaultOption(aswQpOption* opt) {
   opt->paper_eps = 0.01;
   opt->paper_box_tol = 0;
   opt->paper_maxiter = 10000;
-  opt->demand_slack = 1e-9;
+  opt->demand_slack = 1e-6;
   opt->unbal_tol = 1e-9;
   aswu_lpDefaultOption(&opt->lp);
 }

@@ -81,7 +81,7 @@ typedef struct aswQpOption_ {
   aswNum paper_box_tol;  // bound violation accepted by the stop test [-] (0)
   int paper_maxiter;     // iterations (10000)
   // Muscle demand (aswu_demand).
-  aswNum demand_slack;  // the secondary QP's ceiling is s* (1 + demand_slack) (1e-9)
+  aswNum demand_slack;  // the secondary QP's ceiling is s* (1 + demand_slack) (1e-6)
   aswNum unbal_tol;     // "unbalanceable" when t* <= unbal_tol max_j sum_i |W_ji| / |b|_inf,
                         // i.e. s* above 1 / unbal_tol times its lower bound (1e-9)
   aswLpOption lp;       // the LP used by aswu_demand and aswu_capacity

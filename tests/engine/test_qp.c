@@ -1272,11 +1272,15 @@ Test(qp, demand_vs_bisection_and_glpk, .timeout = 300) {
     resmax = fmax(resmax, kk.primal);
     cr_assert(kk.primal <= 1e-9, "problem %d: residual %.3g", t, kk.primal);
     double am = 0, ss = 0, ssg = 0;
+    aswQpOption qo;
+    aswu_qpDefaultOption(&qo);
+    const double slack = qo.demand_slack;  // the secondary QP's ceiling is s* (1 + slack)
     for (int i = 0; i < n; i++) {
-      cr_assert(a[i] >= 0 && a[i] <= s * (1 + 2e-9), "problem %d: a[%d] = %.17g", t, i, a[i]);
+      cr_assert(a[i] >= 0 && a[i] <= s * (1 + 1.0000001 * slack), "problem %d: a[%d] = %.17g", t,
+                i, a[i]);
       am = fmax(am, a[i]), ss += a[i] * a[i], ssg += xg[i] * xg[i];
       int bit = (info.ceiling >> i) & 1u;
-      cr_assert(bit == (a[i] >= s * (1 + 0.5e-9)), "problem %d: ceiling bit %d wrong", t, i);
+      cr_assert(bit == (a[i] >= s * (1 + slack)), "problem %d: ceiling bit %d wrong", t, i);
     }
     cr_assert(am >= s * (1 - 1e-9), "problem %d: max a %.17g below demand %.17g", t, am, s);
     cr_assert(info.nceiling >= 1);
