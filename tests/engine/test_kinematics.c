@@ -787,3 +787,34 @@ Test(kinematics, reference_solver_chart) {
   cr_assert(maxlog < 1e-14, "log(exp(w)) != w: %.3e", maxlog);
   cr_assert(maxjl < 1e-8, "left Jacobian off by %.3e", maxjl);
 }
+
+// asw_gripRate (the knob target's theta-rate used by the path derivatives) against central
+// differences of asw_grip, for a right and a left arm and a knob off the rim line. (The
+// velocities cannot show an error in the tangent's rate: with the knob axis fixed, rotating
+// tangent and t2 about it leaves the grip manifold unchanged.)
+Test(kinematics, grip_rate_matches_differences) {
+  aswCockpit c[2];
+  asw_defaultCockpit(&c[0]);
+  c[0].knob_offset = 0.03;
+  c[1] = c[0];
+  c[1].side = ASW_LEFT;
+  c[1].center[1] = -c[0].center[1];
+  double worst = 0;
+  for (int k = 0; k < 2; k++) {
+    for (double th = -3; th <= 3; th += 0.37) {
+      const double h = 1e-5;
+      aswGrip g, gp, gm;
+      asw_gripRate(&c[k], th, &g);
+      asw_grip(&c[k], th + h, &gp);
+      asw_grip(&c[k], th - h, &gm);
+      for (int i = 0; i < 3; i++) {
+        worst = fmax(worst, fabs(g.point[i] - (gp.point[i] - gm.point[i]) / (2 * h)));
+        worst = fmax(worst, fabs(g.tangent[i] - (gp.tangent[i] - gm.tangent[i]) / (2 * h)));
+        worst = fmax(worst, fabs(g.t2[i] - (gp.t2[i] - gm.t2[i]) / (2 * h)));
+        cr_assert(g.axis[i] == 0 && g.center[i] == 0 && g.hand_axis[i] == 0);
+      }
+    }
+  }
+  cr_log_info("asw_gripRate vs central differences of asw_grip: %.2e", worst);
+  cr_assert(worst < 1e-9, "grip rate off by %.3e", worst);
+}

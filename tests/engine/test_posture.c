@@ -328,6 +328,9 @@ Test(posture, solve_frame_reaches_the_same_postures) {
               TURN_FRAMES, dH, da, st, it1, it2);
   cr_assert(dH < 1e-10 && da < 1e-8, "postures differ: |dH| %.3e, |d alpha| %.3e", dH, da);
   cr_assert(st < 1e-8, "Eq. 4 residual %.3e", st);
+  // The carried curvature and cross term are what make the warm steps cheaper: a wrong cross
+  // term still converges, but in more iterations than the plain march.
+  cr_assert(it1 < it2, "asw_solveFrame needed %ld iterations, asw_solvePosture %ld", it1, it2);
 }
 
 //------------------------------------------------------------------------------------------------
