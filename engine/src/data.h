@@ -6,7 +6,22 @@
 #define ASW_DATA_H
 
 #include "armsweep.h"
+#include "kinematics.h"
+#include "nullspace.h"
 #include "qp.h"
+
+// What asw_solveFrame computed at its final posture and asw_solveLoads needs again on the same
+// frame: kinematics, body twists and the factored grip Jacobian. asw_solveLoads uses it only
+// when the frame's pose and grip target are bitwise those it was made for.
+typedef struct aswPostureCache_ {
+  int valid;
+  aswPose pose;
+  aswGrip grip;
+  aswKin k;
+  aswNullSpace ns;
+  aswNum rcond;                 // a lower bound of aswn_factor's pivot ratio for ns
+  aswNum J[ASW_NQ * ASW_NDOF];  // aswk_jacobian of k
+} aswPostureCache;
 
 struct aswData_ {
   const aswModel* model;  // borrowed: the model the workspace was made for
@@ -30,6 +45,7 @@ struct aswData_ {
   // Simplex bases of the demand and capacity LPs of the last frame (their warm starts).
   aswLpBasis lp_demand, lp_capacity;
   aswNum dem_nu[4];       // multipliers of the demand's secondary QP (its warm start)
+  aswPostureCache pc;     // the last frame's kinematics, for asw_solveLoads
 };
 
 #endif  // ASW_DATA_H

@@ -182,15 +182,31 @@ static aswNum reactions(const aswModel* m, const aswGrip* g, const aswKin* k,
 }
 
 int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpit* c,
-                      const aswSteering* s, const aswFrame* f, aswLoadProblem* P) {
+                      const aswSteering* s, const aswFrame* f, const aswPostureCache* pc,
+                      aswLoadProblem* P) {
   const int n = m->nmus;
   P->n = n;
-  aswk_forward(m, &f->pose, &P->k);
-  aswNum J[ASW_NQ * ASW_NDOF];
-  aswk_jacobian(&P->k, J);
+  asw_grip(c, f->theta, &P->g);
+  // Kinematics, body twists and the null space of the grip Jacobian: from the posture solver
+  // when it left them for exactly this pose and grip target, else computed here.
+  aswNum Jloc[ASW_NQ * ASW_NDOF];
+  const aswNum* J = Jloc;
+  if (pc && pc->valid && memcmp(&pc->pose, &f->pose, sizeof(aswPose)) == 0 &&
+      memcmp(&pc->grip, &P->g, sizeof(aswGrip)) == 0) {
+    if (pc->rcond < 1e-12) return -1;
+    P->k = pc->k;
+    P->ns = pc->ns;
+    J = pc->J;
+  } else {
+    aswNum gv[ASW_NGRIP], G[ASW_NGRIP * ASW_NDOF];
+    aswk_forward(m, &f->pose, &P->k);
+    aswk_jacobian(&P->k, Jloc);
+    aswk_grip(&P->k, &P->g, gv, G);
+    if (aswn_factor(&P->ns, G) < 1e-12) return -1;
+  }
+  const aswNullSpace* ns = &P->ns;
 
   // tau_dyn = J^T (M qdd + gyro - F_grav)
-  aswNum tdyn[ASW_NDOF];
   bodyWrenches(m, f, P->F, P->M);
   for (int j = 0; j < ASW_NDOF; j++) {
     aswNum sum = 0;
@@ -200,64 +216,79 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
                J[(6 * b + 3 + i) * ASW_NDOF + j] * P->M[b][i];
       }
     }
-    tdyn[j] = sum;
+    P->rhs[j] = sum;
   }
 
-  // Muscles: active capacity F0 f1 f2 per unit activation and passive force F0 f3.
-  aswNum r[ASW_NDOF], mu[ASW_NDOF][3];
-  memcpy(r, tdyn, sizeof(r));
-  aswm_jointMoments(&P->k, mu);
-  for (int i = 0; i < n; i++) {
-    aswNum arm[ASW_NDOF];
-    aswm_path(m, &P->k.b, i, &P->paths[i]);
-    aswm_arms(m, &P->k, (const aswNum(*)[3])mu, i, &P->paths[i], arm);
-    P->length[i] = P->paths[i].l;
-    P->vel[i] = aswm_velocity(m, &P->k.b, (const aswNum(*)[3])f->vel,
-                              (const aswNum(*)[3])f->omega, i, &P->paths[i]);
-    aswNum x = P->paths[i].l / m->mus[i].l0, v = P->vel[i] / m->vel_scale;
-    P->Fact[i] = m->mus[i].F0 * asw_f1(x) * asw_f2(v);
-    P->Fpas[i] = m->mus[i].F0 * asw_f3(x);
-    for (int j = 0; j < ASW_NDOF; j++) {
-      P->Wj[j][i] = arm[j] * P->Fact[i];
-      r[j] -= arm[j] * P->Fpas[i];
-    }
-  }
-
-  // Reduce: rows 0, 1 = Z^T (W a = r); row 2 = steering torque (y^T W_B a = y^T r_B - T).
-  asw_grip(c, f->theta, &P->g);
-  aswNum gv[ASW_NGRIP], G[ASW_NGRIP * ASW_NDOF];
-  aswk_grip(&P->k, &P->g, gv, G);
-  aswNullSpace* nsp = &P->ns;
-#define ns (*nsp)
-  if (aswn_factor(&ns, G) < 1e-12) return -1;
-  memcpy(P->rhs, r, sizeof(r));
-  for (int row = 0; row < 2; row++) {
-    P->b[row] = 0;
-    for (int j = 0; j < ASW_NDOF; j++) P->b[row] += ASWN_Z(&ns, j, row) * r[j];
-    for (int i = 0; i < n; i++) {
-      aswNum sum = 0;
-      for (int j = 0; j < ASW_NDOF; j++) sum += ASWN_Z(&ns, j, row) * P->Wj[j][i];
-      P->W[row * n + i] = sum;
-    }
-  }
-  // Torque of the knob force mu_pos on the wheel: T = mu_pos . ((P - c) x n).
-  aswNum wt[ASW_NGRIP] = {0}, y[ASW_NGRIP], pc[3], tq[3];
-  aswu_sub3(pc, P->k.pP, P->g.center);
-  aswu_cross3(tq, pc, P->g.wheel_axis);
+  // Row 2 (steering torque): the torque of the knob force mu_pos on the wheel is
+  // T = mu_pos . ((P - c) x n), and G_B^T mu = (tau_dyn - tau_mus)_B gives mu: T = y . (.)_B
+  // with G_B y = (P - c) x n. yq spreads y over the 7 coordinates (0 on the free ones).
+  aswNum wt[ASW_NGRIP] = {0}, y[ASW_NGRIP], pcv[3], tq[3], yq[ASW_NDOF] = {0};
+  aswu_sub3(pcv, P->k.pP, P->g.center);
+  aswu_cross3(tq, pcv, P->g.wheel_axis);
   for (int i = 0; i < 3; i++) wt[i] = tq[i];
-  aswn_solveB(&ns, wt, y);
-  P->yr = 0;
-  for (int kb = 0; kb < ASW_NGRIP; kb++) P->yr += y[kb] * r[ns.cols[kb]];
+  aswn_solveB(ns, wt, y);
+  for (int kb = 0; kb < ASW_NGRIP; kb++) yq[ns->cols[kb]] = y[kb];
+
+  // Muscles: moment arms over the coordinates that move one end only, active capacity F0 f1 f2
+  // per unit activation and passive force F0 f3; rows Z^T r Fact and yq . r Fact of W directly
+  // (the 7 x n generalized forces are never formed). Velocities from the body velocity fields
+  // v(p) = (v_b - w_b x r_b) + w_b x p.
+  aswNum mu[ASW_NDOF][3], vb[ASW_NBODY][3];
+  aswm_jointMoments(&P->k, mu);
+  for (int b = 0; b < ASW_NBODY; b++) {
+    aswNum t[3];
+    aswu_cross3(t, f->omega[b], P->k.b.pos[b]);
+    aswu_sub3(vb[b], f->vel[b], t);
+  }
+  aswNum tpas[ASW_NDOF] = {0};
   for (int i = 0; i < n; i++) {
-    aswNum sum = 0;
-    for (int kb = 0; kb < ASW_NGRIP; kb++) sum += y[kb] * P->Wj[ns.cols[kb]][i];
-    P->W[2 * n + i] = sum;
+    aswMusPath* mp = &P->paths[i];
+    aswNum* arm = P->arm[i];
+    aswm_path(m, &P->k.b, i, mp);
+    aswm_arms(m, &P->k, (const aswNum(*)[3])mu, i, mp, arm);
+    int j0;
+    const int nj = aswm_armRange(m, i, &j0);
+    P->j0[i] = (unsigned char)j0;
+    P->nj[i] = (unsigned char)nj;
+    aswNum v[2][3] = {{0, 0, 0}, {0, 0, 0}};
+    for (int end = 0; end < 2; end++) {
+      const int b = m->mus[i].body[end];
+      if (b < 0) continue;
+      aswu_cross3(v[end], f->omega[b], mp->p[end]);
+      aswu_add3(v[end], v[end], vb[b]);
+    }
+    aswNum dv[3];
+    aswu_sub3(dv, v[1], v[0]);
+    P->length[i] = mp->l;
+    P->vel[i] = aswu_dot3(mp->e, dv);
+    const aswNum x = mp->l / m->mus[i].l0, vn = P->vel[i] / m->vel_scale;
+    const aswNum fa = m->mus[i].F0 * asw_f1(x) * asw_f2(vn), fp = m->mus[i].F0 * asw_f3(x);
+    P->Fact[i] = fa;
+    P->Fpas[i] = fp;
+    aswNum w0 = 0, w1 = 0, w2 = 0;
+    for (int j = j0; j < j0 + nj; j++) {
+      w0 += ASWN_Z(ns, j, 0) * arm[j];
+      w1 += ASWN_Z(ns, j, 1) * arm[j];
+      w2 += yq[j] * arm[j];
+      tpas[j] += arm[j] * fp;
+    }
+    P->W[i] = w0 * fa;
+    P->W[n + i] = w1 * fa;
+    P->W[2 * n + i] = w2 * fa;
+  }
+
+  // Right-hand sides: r = tau_dyn - tau_pas; rows 0, 1 = Z^T r; row 2 = yq . r - T.
+  for (int j = 0; j < ASW_NDOF; j++) P->rhs[j] -= tpas[j];
+  P->b[0] = P->b[1] = P->yr = 0;
+  for (int j = 0; j < ASW_NDOF; j++) {
+    P->b[0] += ASWN_Z(ns, j, 0) * P->rhs[j];
+    P->b[1] += ASWN_Z(ns, j, 1) * P->rhs[j];
+    P->yr += yq[j] * P->rhs[j];
   }
   P->b[2] = P->yr - f->torque_required;
   P->nrow = (s && s->mode == ASW_KNOB_TORQUE) ? 3 : 2;
   (void)o;
   return 0;
-#undef ns
 }
 
 
@@ -274,10 +305,10 @@ static aswNum reactionsFast(const aswModel* m, const aswLoadProblem* P, const as
   const int n = m->nmus;
   // Knob: mu from G_B^T mu = (tau_dyn - tau_mus)_B.
   aswNum res[ASW_NDOF], mu[ASW_NGRIP];
-  for (int j = 0; j < ASW_NDOF; j++) {
-    aswNum s = P->rhs[j];
-    for (int i = 0; i < n; i++) s -= P->Wj[j][i] * a[i];
-    res[j] = -s;
+  for (int j = 0; j < ASW_NDOF; j++) res[j] = -P->rhs[j];
+  for (int i = 0; i < n; i++) {
+    const aswNum fa = P->Fact[i] * a[i];
+    for (int j = P->j0[i]; j < P->j0[i] + P->nj[i]; j++) res[j] += P->arm[i][j] * fa;
   }
   aswn_multipliers(&P->ns, res, mu);
   aswNum fk[3] = {mu[0], mu[1], mu[2]}, mk[3], u[3], ut[3], ut2[3];
@@ -428,7 +459,7 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
   if (n <= 0 || n > ASW_QP_MAXN) return ASW_ERR_INVALID;
   aswLoadProblem prob;
   aswLoadProblem* P = &prob;
-  if (aswd_buildProblem(m, o, c, s, f, P) != 0) {
+  if (aswd_buildProblem(m, o, c, s, f, &d->pc, P) != 0) {
     f->status = ASW_FRAME_NO_CONVERGENCE;
     return ASW_OK;
   }
@@ -452,13 +483,11 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
   // The demand's own activations (its secondary QP) are needed only for the min/max criterion
   // and over capacity; otherwise the LP alone gives the demand.
   aswNum ad[ASW_MAXMUS] = {0};
-  aswu_demand(NULL, NULL, &di, &d->lp_demand, Wt, bt, n, nrow, &qo);
+  aswQpOption qd = qo;
+  if (o->criterion != ASW_CRIT_MINMAX) qd.demand_qp_above = 1 + 1e-9;
+  aswu_demand(ad, d->dem_nu, &di, &d->lp_demand, Wt, bt, n, nrow, &qd);
   f->demand = di.status == ASW_SOLVE_OPTIMAL ? di.demand : 0;
-  int haveAd = 0;
-  if (o->criterion == ASW_CRIT_MINMAX || f->demand > 1 + 1e-9) {
-    aswu_demand(ad, d->dem_nu, &di, &d->lp_demand, Wt, bt, n, nrow, &qo);
-    haveAd = 1;
-  }
+  int haveAd = di.have_act;
   if (!d->qp_warm) memset(d->qp_nu, 0, sizeof(d->qp_nu));
   int over = 0;
   // A demand above 1 means that no activations in [0, 1] balance the load: the criterion's

@@ -6,6 +6,7 @@
 #include "armsweep.h"
 #include "kinematics.h"
 #include "muscle.h"
+#include "data.h"
 #include "nullspace.h"
 
 typedef struct aswLoadProblem_ {
@@ -14,7 +15,8 @@ typedef struct aswLoadProblem_ {
   aswNum W[3 * ASW_MAXMUS];       // rows: null-space equilibrium (2), knob torque (1) [N m]
   aswNum b[3];                    // right-hand sides; b[2] includes -torque_required
   aswNum yr;                      // b[2] + torque_required (the torque row without T)
-  aswNum Wj[ASW_NDOF][ASW_MAXMUS];  // joint-coordinate generalized force per activation
+  aswNum arm[ASW_MAXMUS][ASW_NDOF];  // moment arms r_j = -dl/dx_j [m per rad]
+  unsigned char j0[ASW_MAXMUS], nj[ASW_MAXMUS];  // the nonzero ones: j0 .. j0 + nj - 1
   aswNum Fact[ASW_MAXMUS], Fpas[ASW_MAXMUS];  // F0 f1 f2 and F0 f3 [N]
   aswNum length[ASW_MAXMUS], vel[ASW_MAXMUS];
   aswNum F[ASW_NBODY][3], M[ASW_NBODY][3];    // m (a - g), I dw + w x I w per body
@@ -26,8 +28,10 @@ typedef struct aswLoadProblem_ {
 } aswLoadProblem;
 
 // Build the problem W a = b (0 <= a <= 1) of a solved frame; 0 on success, -1 when the grip
-// Jacobian is singular.
+// Jacobian is singular. pc (nullable): the posture solver's kinematics, used when they belong
+// to this frame's pose and grip target.
 int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpit* c,
-                      const aswSteering* s, const aswFrame* f, aswLoadProblem* P);
+                      const aswSteering* s, const aswFrame* f, const aswPostureCache* pc,
+                      aswLoadProblem* P);
 
 #endif  // ASW_DYNAMICS_H

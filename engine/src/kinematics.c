@@ -255,6 +255,31 @@ void aswk_angles(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE], a
   }
 }
 
+// Angles a coordinate changes (the rule of aswk_angles: it moves the distal body of the angle but
+// not the proximal one): the shoulder coordinates alpha_1..3, the elbow alpha_4..7, pronation
+// alpha_5..7, the wrist coordinates alpha_8, alpha_9.
+static const unsigned short coordAngles[ASW_NDOF] = {0x007, 0x007, 0x007, 0x078,
+                                                     0x070, 0x180, 0x180};
+
+aswNum aswk_ergonomicGrad(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE],
+                          aswNum grad[ASW_NDOF]) {
+  // dH/dx_j = sum_i dH/dalpha_i (w_i . axis_j) = axis_j . (sum_i dH/dalpha_i w_i) over the
+  // angles coordinate j changes: a few sums of 3-vectors instead of the 9 x 7 matrix.
+  aswNum w[ASW_NANGLE][3], dH[ASW_NANGLE];
+  angleW(&k->b, alpha, w);
+  aswNum H = asw_ergonomic(m, alpha, dH);
+  aswNum s[ASW_NANGLE][3];
+  for (int i = 0; i < ASW_NANGLE; i++) aswu_scl3(s[i], w[i], dH[i]);
+  for (int j = 0; j < ASW_NDOF; j++) {
+    aswNum v[3] = {0, 0, 0};
+    for (int i = 0; i < ASW_NANGLE; i++) {
+      if (coordAngles[j] >> i & 1) aswu_add3(v, v, s[i]);
+    }
+    grad[j] = aswu_dot3(v, k->axis[j]);
+  }
+  return H;
+}
+
 aswNum asw_ergonomic(const aswModel* m, const aswNum alpha[ASW_NANGLE], aswNum* dH) {
   aswNum H = 0;
   for (int i = 0; i < ASW_NANGLE; i++) {

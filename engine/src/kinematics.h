@@ -39,6 +39,10 @@ void aswk_diff(aswNum dx[ASW_NDOF], const aswPose* b, const aswPose* a);
 // NULL to skip).
 void aswk_angles(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE], aswNum* dalpha);
 
+// Angles, the ergonomic index H (returned) and its gradient dH/dx (7) in one pass.
+aswNum aswk_ergonomicGrad(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE],
+                          aswNum grad[ASW_NDOF]);
+
 // Angle derivatives with respect to the global rotation increments of each body:
 // dphi[i][body][3] (9 x 4 x 3). Shared by the body- and joint-coordinate versions.
 void aswk_angleRotGrad(const aswBodies* b, aswNum alpha[ASW_NANGLE],

@@ -58,42 +58,36 @@ void aswm_jointMoments(const aswKin* k, aswNum mu[ASW_NDOF][3]) {
   for (int j = 0; j < ASW_NDOF; j++) aswu_cross3(mu[j], k->org[j], k->axis[j]);
 }
 
+// firstCoord[b]: the first joint coordinate j with aswk_firstBody[j] >= b (b = 0 humerus ..
+// 4 = past the hand). The coordinates are ordered by the first body they move, so the ones
+// that move body b but not body a < b (a = -1: the trunk) are the contiguous range
+// [firstCoord[a + 1], firstCoord[b + 1]).
+static const int firstCoord[ASW_NBODY + 1] = {0, 3, 4, 5, 7};
+
+int aswm_armRange(const aswModel* m, int i, int* j0) {
+  const int b0 = m->mus[i].body[0], b1 = m->mus[i].body[1];
+  const int lo = b0 < b1 ? b0 : b1, hi = b0 < b1 ? b1 : b0;
+  *j0 = firstCoord[lo + 1];
+  return firstCoord[hi + 1] - *j0;
+}
+
 void aswm_arms(const aswModel* m, const aswKin* k, const aswNum mu[ASW_NDOF][3], int i,
                const aswMusPath* mp, aswNum arm[ASW_NDOF]) {
   // dl/dx_j = e . (v1_j - v0_j), v_j = axis_j x p + mu_j the velocity of an end point that
   // coordinate j moves (bodies aswk_firstBody[j] .. hand), zero otherwise. e . (axis x p) =
   // axis . (p x e). A coordinate that moves both ends moves the muscle rigidly: it adds
-  // axis . ((p1 - p0) x e) = 0, so only coordinates that move exactly one end count.
-  aswNum c[2][3];
-  aswu_cross3(c[0], mp->p[0], mp->e);
-  aswu_cross3(c[1], mp->p[1], mp->e);
-  const int b0 = m->mus[i].body[0], b1 = m->mus[i].body[1];
-  for (int j = 0; j < ASW_NDOF; j++) {
-    const int m0 = b0 >= aswk_firstBody[j], m1 = b1 >= aswk_firstBody[j];  // trunk: -1
-    aswNum dl = 0;
-    if (m1 != m0) {
-      const int end = m1 ? 1 : 0;
-      dl = aswu_dot3(k->axis[j], c[end]) + aswu_dot3(mu[j], mp->e);
-      if (!m1) dl = -dl;
-    }
-    arm[j] = -dl;
+  // axis . ((p1 - p0) x e) = 0, so only the coordinates that move exactly the distal end count
+  // (aswm_armRange); the others get 0.
+  int j0;
+  const int nj = aswm_armRange(m, i, &j0);
+  const int end = m->mus[i].body[1] > m->mus[i].body[0] ? 1 : 0;  // the distal end
+  aswNum c[3];
+  aswu_cross3(c, mp->p[end], mp->e);
+  for (int j = 0; j < ASW_NDOF; j++) arm[j] = 0;
+  for (int j = j0; j < j0 + nj; j++) {
+    const aswNum dl = aswu_dot3(k->axis[j], c) + aswu_dot3(mu[j], mp->e);
+    arm[j] = end ? -dl : dl;  // r = -dl/dx; an origin on the distal body lengthens as it moves
   }
-}
-
-aswNum aswm_velocity(const aswModel* m, const aswBodies* b, const aswNum vel[][3],
-                     const aswNum omega[][3], int i, const aswMusPath* mp) {
-  aswNum v[2][3] = {{0}};
-  for (int end = 0; end < 2; end++) {
-    int body = m->mus[i].body[end];
-    if (body < 0) continue;
-    aswNum d[3], w[3];
-    aswu_sub3(d, mp->p[end], b->pos[body]);
-    aswu_cross3(w, omega[body], d);
-    aswu_add3(v[end], vel[body], w);
-  }
-  aswNum dv[3];
-  aswu_sub3(dv, v[1], v[0]);
-  return aswu_dot3(mp->e, dv);
 }
 
 void asw_muscleGeometry(const aswModel* m, const aswPose* p, aswNum* length, aswNum* arm) {

@@ -19,13 +19,13 @@ void aswm_path(const aswModel* m, const aswBodies* b, int i, aswMusPath* mp);
 // velocity of a point p moved by coordinate j at unit rate is axis_j x p + mu_j.
 void aswm_jointMoments(const aswKin* k, aswNum mu[ASW_NDOF][3]);
 
+// The joint coordinates that move exactly one end of muscle i: [*j0, *j0 + count), count
+// returned (the moment arms of all the others are 0).
+int aswm_armRange(const aswModel* m, int i, int* j0);
+
 // Moment arms r_j = -dl/dx_j of muscle i (7 joint coordinates) [m per rad]; mu from
 // aswm_jointMoments of the same kinematics.
 void aswm_arms(const aswModel* m, const aswKin* k, const aswNum mu[ASW_NDOF][3], int i,
                const aswMusPath* mp, aswNum arm[ASW_NDOF]);
-
-// Lengthening velocity of muscle i [m/s] from the body velocities (vel, omega per body).
-aswNum aswm_velocity(const aswModel* m, const aswBodies* b, const aswNum vel[][3],
-                     const aswNum omega[][3], int i, const aswMusPath* mp);
 
 #endif  // ASW_MUSCLE_H

@@ -62,17 +62,14 @@ typedef struct {
 } Eval;
 
 static void evaluate(const aswModel* m, const Target* tg, const aswPose* p, Eval* e, int derivs) {
-  aswNum dalpha[ASW_NANGLE * ASW_NDOF], dH[ASW_NANGLE];
   aswk_forward(m, p, &e->k);
-  aswk_angles(m, &e->k, e->alpha, derivs ? dalpha : NULL);
-  e->H = asw_ergonomic(m, e->alpha, dH);
-  aswk_grip(&e->k, tg, e->g, derivs ? e->G : NULL);
-  if (!derivs) return;
-  for (int j = 0; j < ASW_NDOF; j++) {
-    aswNum s = 0;
-    for (int i = 0; i < ASW_NANGLE; i++) s += dH[i] * dalpha[i * ASW_NDOF + j];
-    e->grad[j] = s;
+  if (derivs) {
+    e->H = aswk_ergonomicGrad(m, &e->k, e->alpha, e->grad);
+  } else {
+    aswk_angles(m, &e->k, e->alpha, NULL);
+    e->H = asw_ergonomic(m, e->alpha, NULL);
   }
+  aswk_grip(&e->k, tg, e->g, derivs ? e->G : NULL);
 }
 
 static aswNum norm(const aswNum* v, int n) {
@@ -210,9 +207,12 @@ static int restore(const aswModel* m, const Target* tg, aswPose* p, int maxit, l
 // Null-space SQP from pose p (modified in place).
 // Pio (7 x 7, nullable): curvature carried between calls (layout of aswData.P); *haveP tells
 // whether it is valid on entry and is set on exit. useKZ: Pio also holds K Z of the previous
-// solution (aswData.haveKZ), from which the first step's cross term is taken.
+// solution (aswData.haveKZ), from which the first step's cross term is taken. *eout
+// (nullable) is the evaluation at the final pose; *nsok (nullable) is set to 1 when *nsout is
+// the factorization of its grip Jacobian, 0 otherwise.
 static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPose* p,
-                SqpInfo* info, long* evals, aswNum* Pio, int* havePio, int useKZ, Eval* eout) {
+                SqpInfo* info, long* evals, aswNum* Pio, int* havePio, int useKZ, Eval* eout,
+                aswNullSpace* nsout, int* nsok) {
   const aswNum hfd = 1e-6;  // differencing step for the reduced Hessian [rad]
   Eval e, ep;
   aswNullSpace ns;
@@ -226,6 +226,7 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
     lastStep = 0;
   }
   memset(info, 0, sizeof(*info));
+  if (nsok) *nsok = 0;
   evaluate(m, tg, p, &e, 1);
   (*evals)++;
   for (int it = 0; it < opt->posture_maxiter; it++) {
@@ -248,6 +249,7 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
         *havePio = 1;
       }
       if (eout) *eout = e;
+      if (nsok) *nsout = ns, *nsok = 1;
       return;
     }
     // Reduced Hessian Z^T (d grad L) Z: by differences along Z while the steps are large; once
@@ -360,7 +362,7 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
         evaluate(m, tg, p, eout, 1);
         (*evals)++;
       }
-      return;
+      return;  // *nsout is of the pose before the step: not set
     }
     if (n > 0.3) {
       for (int i = 0; i < ASW_NDOF; i++) dx[i] *= 0.3 / n;
@@ -464,7 +466,7 @@ static int coldStart(const aswModel* m, const aswOption* opt, const Target* tg, 
           if (!restore(m, tg, &p, 60, evals)) continue;
           *feasible = 1;
           SqpInfo info;
-          sqp(m, opt, tg, &p, &info, evals, NULL, NULL, 0, NULL);
+          sqp(m, opt, tg, &p, &info, evals, NULL, NULL, 0, NULL, NULL, NULL);
           *iters += info.iterations;
           if (!info.converged) continue;
           Eval e;
@@ -586,11 +588,15 @@ static void predictPose(const aswData* d, aswNum theta, aswPose* p) {
 }
 
 // The posture at theta into f; on a converged frame *fin_out is the evaluation (with
-// derivatives) at the final posture, for the path derivatives of asw_solveFrame.
+// derivatives) at the final posture and *tgout its grip target, for the path derivatives of
+// asw_solveFrame; *haveNs tells whether *nsout is the factorization of its grip Jacobian.
 static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
-                              const aswCockpit* c, aswNum theta, aswFrame* f, Eval* fin_out) {
+                              const aswCockpit* c, aswNum theta, aswFrame* f, Eval* fin_out,
+                              Target* tgout, aswNullSpace* nsout, int* haveNs) {
   Target tg;
   makeTarget(c, theta, &tg);
+  *tgout = tg;
+  *haveNs = 0;
   memset(f, 0, sizeof(*f));
   f->theta = theta;
   f->status = ASW_FRAME_OK;
@@ -613,7 +619,7 @@ static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* op
   if (d->warm) {
     p = d->prev;
     predictPose(d, theta, &p);
-    sqp(m, opt, &tg, &p, &info, &d->evals, d->P, &d->haveP, d->haveKZ, &fin);
+    sqp(m, opt, &tg, &p, &info, &d->evals, d->P, &d->haveP, d->haveKZ, &fin, nsout, haveNs);
     d->haveKZ = 0;  // used once: asw_solveFrame renews it for the new solution
     f->iterations = info.iterations;
     solved = info.converged;
@@ -625,6 +631,7 @@ static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* op
   if (!solved) {
     int feasible = 0, iters = 0;
     aswNum H;
+    *haveNs = 0;
     solved = coldStart(m, opt, &tg, &p, &H, &feasible, &d->evals, &iters);
     if (solved) evaluate(m, &tg, &p, &fin, 1);
     f->iterations += iters;
@@ -676,7 +683,11 @@ aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
   if (!m || !d || !c || !f) return ASW_ERR_INVALID;
   aswOption defopt;
   Eval fin;
-  return solvePosture(m, d, optionsOrDefault(opt, &defopt), c, theta, f, &fin);
+  Target tg;
+  aswNullSpace ns;
+  int haveNs;
+  d->pc.valid = 0;
+  return solvePosture(m, d, optionsOrDefault(opt, &defopt), c, theta, f, &fin, &tg, &ns, &haveNs);
 }
 
 //------------------------------------------------------------------------------------------------
@@ -721,13 +732,20 @@ static void nullSolve(const aswNullSpace* ns, const aswNum B[4], const aswNum py
 // First and second theta-derivatives of the posture at the converged pose p (evaluation e0),
 // as body rates per unit theta-rate: V (CoM velocity), W (angular velocity), and A, dW, the
 // accelerations at unit theta-rate and zero theta-acceleration. Also the exact reduced
-// Hessian (Z, B and K Z in Pout, the layout of aswData.P). 0 if the minimum is degenerate.
+// Hessian (Z, B and K Z in Pout, the layout of aswData.P) and the kinematics for the loads
+// (*pc). 0 if the minimum is degenerate. tg is the grip target at theta; ns0 (nullable) the
+// factorization of e0's grip Jacobian.
 static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCockpit* c,
-                           aswNum theta, const aswPose* p, const Eval* e0, aswNum V[][3],
-                           aswNum W[][3], aswNum A[][3], aswNum dW[][3], aswNum* Pout,
-                           long* evals) {
+                           aswNum theta, const aswPose* p, const Eval* e0, const Target* tg,
+                           const aswNullSpace* ns0, aswNum V[][3], aswNum W[][3], aswNum A[][3],
+                           aswNum dW[][3], aswNum* Pout, aswPostureCache* pc, long* evals) {
   aswNullSpace ns;
-  if (aswn_factor(&ns, e0->G) < 1e-10) return 0;
+  aswNum rcond = 1;
+  if (ns0) {
+    ns = *ns0;
+  } else if ((rcond = aswn_factor(&ns, e0->G)) < 1e-10) {
+    return 0;
+  }
   aswNum lam[ASW_NGRIP], F0[ASW_NDOF];
   aswn_multipliers(&ns, e0->grad, lam);
   lagGrad(e0, lam, F0);
@@ -736,14 +754,12 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   const aswNum hz = 3e-8;
   aswNum KZ[2][ASW_NDOF], B[4];
   Eval ep;
-  Target tg;
-  makeTarget(c, theta, &tg);
   for (int j = 0; j < 2; j++) {
     aswPose pj = *p;
     aswNum dz[ASW_NDOF], gl[ASW_NDOF];
     for (int i = 0; i < ASW_NDOF; i++) dz[i] = hz * ASWN_Z(&ns, i, j);
     aswk_step(&pj, dz);
-    evaluate(m, &tg, &pj, &ep, 1);
+    evaluate(m, tg, &pj, &ep, 1);
     (*evals)++;
     lagGrad(&ep, lam, gl);
     for (int i = 0; i < ASW_NDOF; i++) KZ[j][i] = (gl[i] - F0[i]) / hz;
@@ -766,7 +782,7 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
 
   // Tangent: G x' = -g_th; Z^T (K x' + G_th^T lam) = 0.
   aswNum gth[ASW_NGRIP], Gth[ASW_NGRIP * ASW_NDOF], py[ASW_NDOF], xd[ASW_NDOF], cz[2];
-  gripTheta(e0, c, &tg, theta, gth, Gth);
+  gripTheta(e0, c, tg, theta, gth, Gth);
   aswn_rangeStep(&ns, gth, py);
   for (int r = 0; r < 2; r++) {
     aswNum s = 0;
@@ -822,8 +838,17 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
 
   // Body rates: J x' and J x'' plus the velocity-product part, the second derivative of the
   // body motion along the line (for rotations w(s) = log(R(s) R(0)^T): d omega / ds = w''(0)).
-  aswNum J[ASW_NQ * ASW_NDOF];
+  aswNum Jloc[ASW_NQ * ASW_NDOF];
+  aswNum* J = pc ? pc->J : Jloc;
   aswk_jacobian(&e0->k, J);
+  if (pc) {
+    pc->valid = 1;
+    pc->pose = *p;
+    pc->grip = *tg;
+    pc->k = e0->k;
+    pc->ns = ns;
+    pc->rcond = ns0 ? 1e-10 : rcond;  // sqp accepted ns0 only above 1e-10
+  }
   for (int k = 0; k < ASW_NBODY; k++) {
     aswNum w[2][3], Rrel[9];
     for (int q = 0; q < 2; q++) {
@@ -856,7 +881,11 @@ aswStatus asw_solveFrame(const aswModel* m, aswData* d, const aswOption* opt,
   aswOption defopt;
   opt = optionsOrDefault(opt, &defopt);
   Eval fin;
-  aswStatus st = solvePosture(m, d, opt, c, theta, f, &fin);
+  Target tg;
+  aswNullSpace ns;
+  int haveNs;
+  d->pc.valid = 0;
+  aswStatus st = solvePosture(m, d, opt, c, theta, f, &fin, &tg, &ns, &haveNs);
   if (st != ASW_OK) return st;
   f->dtheta = dtheta;
   f->ddtheta = ddtheta;
@@ -866,7 +895,9 @@ aswStatus asw_solveFrame(const aswModel* m, aswData* d, const aswOption* opt,
   // solution path, then the chain rule with dtheta and ddtheta.
   aswNum V[ASW_NBODY][3], W[ASW_NBODY][3], A[ASW_NBODY][3], dW[ASW_NBODY][3];
   aswNum Pex[ASW_NDOF * ASW_NDOF];
-  if (!pathDerivatives(m, opt, c, theta, &f->pose, &fin, V, W, A, dW, Pex, &d->evals)) {
+  if (!pathDerivatives(m, opt, c, theta, &f->pose, &fin, &tg, haveNs ? &ns : NULL, V, W, A, dW,
+                       Pex, &d->pc, &d->evals)) {
+    d->pc.valid = 0;
     f->status = ASW_FRAME_NO_CONVERGENCE;
     return ASW_OK;
   }

@@ -61,6 +61,7 @@ void aswu_qpDefaultOption(aswQpOption* opt) {
   opt->paper_box_tol = 0;
   opt->paper_maxiter = 10000;
   opt->demand_slack = 1e-6;
+  opt->demand_qp_above = -HUGE_VAL;
   opt->unbal_tol = 1e-9;
   aswu_lpDefaultOption(&opt->lp);
 }
@@ -1169,7 +1170,8 @@ aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, aswLpBasis* ba
   const aswNum sdem = bmax / t;
   info->status = ASW_SOLVE_OPTIMAL;
   info->demand = sdem;
-  if (!a) return ASW_OK;  // the demand only
+  if (!a || !(sdem > opt->demand_qp_above)) return ASW_OK;  // the demand only
+  info->have_act = 1;
 
   // (S11) secondary criterion: least sum of squares among the activations of demand s*.
   const aswNum cq = sdem * (1 + opt->demand_slack);

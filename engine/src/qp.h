@@ -82,6 +82,7 @@ typedef struct aswQpOption_ {
   int paper_maxiter;     // iterations (10000)
   // Muscle demand (aswu_demand).
   aswNum demand_slack;  // the secondary QP's ceiling is s* (1 + demand_slack) (1e-6)
+  aswNum demand_qp_above;  // the secondary QP runs only when s* exceeds this (-inf: always)
   aswNum unbal_tol;     // "unbalanceable" when t* <= unbal_tol max_j sum_i |W_ji| / |b|_inf,
                         // i.e. s* above 1 / unbal_tol times its lower bound (1e-9)
   aswLpOption lp;       // the LP used by aswu_demand and aswu_capacity
@@ -189,6 +190,8 @@ typedef struct aswDemandInfo_ {
   aswNum demand;          // s* [-]; 0 when b = 0 and when not OPTIMAL
   uint32_t ceiling;       // bit i set: a_i is at the ceiling of the secondary QP
   int nceiling;           // number of bits set in `ceiling`
+  int have_act;           // 1 when the activations were computed (a given, s* above
+                          // opt->demand_qp_above)
   int lp_iterations;
   aswSolveStatus qp_status;  // outcome of the secondary QP (OPTIMAL unless it fell back)
   int qp_iterations;
@@ -199,8 +202,9 @@ typedef struct aswDemandInfo_ {
 // The activations returned are, among those of demand s*, the ones of least sum of squares:
 // the QP of aswu_qpSolve with ceiling s* (1 + opt->demand_slack) (S11); if that QP does not
 // converge, a = u* / t* and info->qp_status says why.
-//   a    out, n, nullable: activations, max_i a_i <= s* (1 + demand_slack). NULL: only s*
-//        (no secondary QP; ceiling, nceiling and residual stay 0).
+//   a    out, n, nullable: activations, max_i a_i <= s* (1 + demand_slack). NULL, or s* not
+//        above opt->demand_qp_above: only s* (no secondary QP; a = 0, have_act, ceiling,
+//        nceiling and residual stay 0).
 //   nu   in/out, k, nullable: warm start of the secondary QP (as in aswu_qpSolve).
 //   info out (required: it carries s*). b = 0 gives s* = 0, a = 0, ceiling = 0. A load
 //   outside the cone of W (t* <= unbal_tol ...) gives UNBALANCEABLE, demand 0, a = 0.

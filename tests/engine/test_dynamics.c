@@ -164,6 +164,45 @@ static double glpkDemand(const double* W, const double* b, int n, int k) {
   return t > 0 ? 1 / t : (double)INFINITY;
 }
 
+// asw_solveLoads takes the kinematics and the factored grip Jacobian from the posture solver
+// (aswData.pc) only for the frame they were made for, and then builds bitwise the problem it
+// would compute itself; a frame whose pose differs by one ulp is computed afresh.
+static int sameProblem(const aswLoadProblem* a, const aswLoadProblem* b) {
+  const int n = a->n;
+  return a->n == b->n && a->nrow == b->nrow &&
+         memcmp(a->W, b->W, sizeof(double) * 3 * (size_t)n) == 0 &&
+         memcmp(a->b, b->b, sizeof(a->b)) == 0 && memcmp(a->rhs, b->rhs, sizeof(a->rhs)) == 0 &&
+         memcmp(a->Fact, b->Fact, sizeof(double) * (size_t)n) == 0 &&
+         memcmp(a->Fpas, b->Fpas, sizeof(double) * (size_t)n) == 0;
+}
+
+Test(dynamics, posture_cache_gives_the_same_problem, .timeout = 120) {
+  Turn T;
+  turnInit(&T, ASW_KNOB_TORQUE, 0.5);
+  int frames = 0, differ = 0;
+  for (int i = 0; i <= 800; i += 8) {
+    aswFrame f;
+    turnFrame(&T, i * 0.01, &f);
+    cr_assert(T.d->pc.valid, "no kinematics left by asw_solveFrame at frame %d", i);
+    aswLoadProblem P1, P2, P3, P4;
+    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &f, &T.d->pc, &P1), 0);
+    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &f, NULL, &P2), 0);
+    cr_assert(sameProblem(&P1, &P2), "cached and computed problems differ at frame %d", i);
+    aswFrame g = f;
+    g.pose.elbow = nextafter(g.pose.elbow, 10.0);
+    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &g, &T.d->pc, &P3), 0);
+    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &g, NULL, &P4), 0);
+    cr_assert(sameProblem(&P3, &P4), "a moved pose was served from the cache at frame %d", i);
+    differ += !sameProblem(&P1, &P3);
+    frames++;
+  }
+  cr_log_info("posture cache: %d frames bitwise equal to the computed problem; %d of the "
+              "one-ulp moved poses give a different problem, all equal to their own computation",
+              frames, differ);
+  cr_assert_gt(differ, frames / 2);
+  asw_freeData(T.d);
+}
+
 // The activation QP on every frame of the default turn: KKT to 1e-9, SLSQP to 1e-7; the
 // min/max LP (demand) against GLPK.
 Test(dynamics, activation_qp_and_demand_on_turn, .timeout = 300) {
@@ -175,7 +214,7 @@ Test(dynamics, activation_qp_and_demand_on_turn, .timeout = 300) {
     aswFrame f;
     turnFrame(&T, i * 0.01, &f);
     aswLoadProblem P;
-    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &f, &P), 0);
+    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &f, NULL, &P), 0);
     int n = P.n, k = P.nrow;
     double a[ASW_MAXMUS], nu[4] = {0};
     aswQpInfo qi;
@@ -232,7 +271,7 @@ Test(dynamics, paper_scheme_on_turn, .timeout = 300) {
     aswFrame f;
     turnFrame(&T, i * 0.01, &f);
     aswLoadProblem P;
-    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &f, &P), 0);
+    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &f, NULL, &P), 0);
     double a[ASW_MAXMUS], nu[4] = {0};
     aswQpInfo qi;
     aswu_qpSolve(a, nu, &qi, P.W, P.b, 1, P.n, P.nrow, NULL);

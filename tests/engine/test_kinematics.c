@@ -533,6 +533,53 @@ Test(kinematics, fd_joint_coordinates) {
   fdAssert(&sj, "body twists (aswk_jacobian, 24 x 7, per body)", 1e-2);
 }
 
+// The posture solver's one-pass gradient dH/dx (aswk_ergonomicGrad) against the contraction of
+// the 9 x 7 angle derivatives with dH/dalpha, and against central differences of H(x).
+Test(kinematics, fused_ergonomic_gradient) {
+  aswModel m;
+  fixture_paperKinematics(&m);
+  unsigned long long rng = 0x5eed0016u;
+  const double h = 1e-6;
+  FdStat sf;
+  fdInit(&sf);
+  double worst = 0;
+  for (int trial = 0; trial < NFD; trial++) {
+    aswPose p;
+    aswKin k;
+    fixture_randomPose(&p, &rng);
+    aswk_forward(&m, &p, &k);
+    double alpha[ASW_NANGLE], a2[ASW_NANGLE], da[ASW_NANGLE * ASW_NDOF], dH[ASW_NANGLE];
+    double grad[ASW_NDOF], ref[ASW_NDOF], fd[ASW_NDOF];
+    double H = aswk_ergonomicGrad(&m, &k, alpha, grad);
+    aswk_angles(&m, &k, a2, da);
+    double H2 = asw_ergonomic(&m, a2, dH);
+    cr_assert_eq(H, H2, "H %.17g vs %.17g", H, H2);
+    double gmax = 0;
+    for (int j = 0; j < ASW_NDOF; j++) {
+      ref[j] = 0;
+      for (int i = 0; i < ASW_NANGLE; i++)
+        ref[j] += dH[i] * da[i * ASW_NDOF + j];
+      gmax = fmax(gmax, fabs(ref[j]));
+      aswPose pp = p, pm = p;
+      aswKin kp, km;
+      double ap[ASW_NANGLE], am[ASW_NANGLE];
+      stepPose(&pp, j, h);
+      stepPose(&pm, j, -h);
+      aswk_forward(&m, &pp, &kp);
+      aswk_forward(&m, &pm, &km);
+      aswk_angles(&m, &kp, ap, NULL);
+      aswk_angles(&m, &km, am, NULL);
+      fd[j] = (asw_ergonomic(&m, ap, NULL) - asw_ergonomic(&m, am, NULL)) / (2 * h);
+    }
+    for (int j = 0; j < ASW_NDOF; j++)
+      worst = fmax(worst, fabs(grad[j] - ref[j]) / fmax(gmax, 1e-300));
+    fdCompare(&sf, grad, fd, ASW_NDOF);
+  }
+  cr_log_info("fused dH/dx against the contracted 9 x 7 derivatives: max rel. diff %.2e", worst);
+  cr_assert(worst < 1e-13, "fused gradient differs from the contraction by %.3g", worst);
+  fdAssert(&sf, "dH/dx (aswk_ergonomicGrad, 7)", 1e-3);
+}
+
 //------------------------------------------------------------------------------------------------
 // 3. Reference posture and sign conventions
 
