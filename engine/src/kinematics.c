@@ -9,6 +9,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "fastmath.h"
 #include "spatial.h"
 
 const int aswk_firstBody[ASW_NDOF] = {ASW_HUMERUS, ASW_HUMERUS, ASW_HUMERUS, ASW_ULNA,
@@ -31,41 +32,49 @@ static void bodyPoint(aswNum out[3], const aswNum r[3], const aswNum R[9], const
 
 void aswk_forward(const aswModel* m, const aswPose* p, aswKin* k) {
   aswBodies* b = &k->b;
-  aswNum tmp[3], Rel[9];
+  aswNum tmp[3], E[9], c, s;
+  const aswNum* Rh = p->Rh;
 
   // Humerus: O fixed at the origin.
-  memcpy(b->R[ASW_HUMERUS], p->Rh, sizeof(p->Rh));
-  aswu_mulMatVec3(tmp, p->Rh, m->pO_h);
+  memcpy(b->R[ASW_HUMERUS], Rh, sizeof(p->Rh));
+  aswu_mulMatVec3(tmp, Rh, m->pO_h);
   aswu_scl3(b->pos[ASW_HUMERUS], tmp, -1);
   memset(k->pO, 0, sizeof(k->pO));
-  bodyPoint(k->pA, b->pos[ASW_HUMERUS], p->Rh, m->pA_h);
-  bodyPoint(k->pB, b->pos[ASW_HUMERUS], p->Rh, m->pB_h);
+  bodyPoint(k->pA, b->pos[ASW_HUMERUS], Rh, m->pA_h);
+  bodyPoint(k->pB, b->pos[ASW_HUMERUS], Rh, m->pB_h);
 
-  // Ulna: revolute about the humerus y axis through B.
-  aswu_rotY(Rel, p->elbow);
-  aswu_mulMat3(b->R[ASW_ULNA], p->Rh, Rel);
-  aswu_mulMatVec3(tmp, b->R[ASW_ULNA], m->pB_u);
+  // Ulna: revolute about the humerus y axis through B. R_u = R_h Ry(elbow) mixes columns 0, 2.
+  aswNum* Ru = b->R[ASW_ULNA];
+  aswf_sincos(p->elbow, &s, &c);
+  for (int i = 0; i < 3; i++) {
+    const aswNum h0 = Rh[3 * i], h2 = Rh[3 * i + 2];
+    Ru[3 * i] = c * h0 - s * h2;
+    Ru[3 * i + 1] = Rh[3 * i + 1];
+    Ru[3 * i + 2] = s * h0 + c * h2;
+  }
+  aswu_mulMatVec3(tmp, Ru, m->pB_u);
   aswu_sub3(b->pos[ASW_ULNA], k->pB, tmp);
 
   // Radius: at zero pronation parallel to the ulna; pronation turns it about A -> C, which is
-  // fixed in the ulna (A on the elbow axis, C on the ulna axis).
-  aswNum uac[3], ac[3];
+  // fixed in the ulna (A on the elbow axis, C on the ulna axis). The turn about the global axis
+  // R_u ac is R_u Rot(ac) R_u^T, so R_r = R_u Rot(ac, pronation) with ac in body coordinates.
+  aswNum ac[3];
   aswu_sub3(ac, m->pC_r, m->pA_r);
   aswu_normalize3(ac);
-  aswu_mulMatVec3(uac, b->R[ASW_ULNA], ac);
-  aswu_axisAngle(Rel, uac, p->pronation);
-  aswu_mulMat3(b->R[ASW_RADIUS], Rel, b->R[ASW_ULNA]);
+  aswu_axisAngle(E, ac, p->pronation);
+  aswu_mulMat3(b->R[ASW_RADIUS], Ru, E);
   aswu_mulMatVec3(tmp, b->R[ASW_RADIUS], m->pA_r);
   aswu_sub3(b->pos[ASW_RADIUS], k->pA, tmp);
   bodyPoint(k->pC, b->pos[ASW_RADIUS], b->R[ASW_RADIUS], m->pC_r);
   bodyPoint(k->pD, b->pos[ASW_RADIUS], b->R[ASW_RADIUS], m->pD_r);
 
-  // Hand: universal joint at D, first about the radius y axis, then about the hand z axis.
-  aswNum Ry[9], Rz[9];
-  aswu_rotY(Ry, p->wrist[0]);
-  aswu_rotZ(Rz, p->wrist[1]);
-  aswu_mulMat3(Rel, Ry, Rz);
-  aswu_mulMat3(b->R[ASW_HAND], b->R[ASW_RADIUS], Rel);
+  // Hand: universal joint at D, first about the radius y axis, then about the hand z axis:
+  // R_p = R_r Ry(w0) Rz(w1).
+  aswNum c0, s0, c1, s1;
+  aswf_sincos(p->wrist[0], &s0, &c0);
+  aswf_sincos(p->wrist[1], &s1, &c1);
+  const aswNum YZ[9] = {c0 * c1, -c0 * s1, s0, s1, c1, 0, -s0 * c1, s0 * s1, c0};
+  aswu_mulMat3(b->R[ASW_HAND], b->R[ASW_RADIUS], YZ);
   aswu_mulMatVec3(tmp, b->R[ASW_HAND], m->pD_p);
   aswu_sub3(b->pos[ASW_HAND], k->pD, tmp);
   bodyPoint(k->pP, b->pos[ASW_HAND], b->R[ASW_HAND], m->pP_p);
@@ -76,9 +85,9 @@ void aswk_forward(const aswModel* m, const aswPose* p, aswKin* k) {
   aswu_copy3(k->axis[1], ey);
   aswu_copy3(k->axis[2], ez);
   for (int i = 0; i < 3; i++) aswu_copy3(k->org[i], k->pO);
-  aswu_col3(k->axis[3], p->Rh, 1);
+  aswu_col3(k->axis[3], Rh, 1);
   aswu_copy3(k->org[3], k->pB);
-  aswu_copy3(k->axis[4], uac);
+  aswu_mulMatVec3(k->axis[4], Ru, ac);
   aswu_copy3(k->org[4], k->pA);
   aswu_col3(k->axis[5], b->R[ASW_RADIUS], 1);
   aswu_copy3(k->org[5], k->pD);
@@ -132,39 +141,41 @@ void aswk_jacobian(const aswKin* k, aswNum J[ASW_NQ * ASW_NDOF]) {
 //------------------------------------------------------------------------------------------------
 // Angles (Table 1) and their derivatives.
 
-// Gradient of M_ij with respect to a left increment M <- exp([eps]x) M: since
-// d(M[:,j]) = eps x M[:,j], dM_ij = eps . (M[:,j] x e_i).
-static void entryGrad(const aswNum M[9], int ij, aswNum g[3]) {
-  const int i = ij / 3, j = ij % 3;
-  const aswNum c0 = M[j], c1 = M[3 + j], c2 = M[6 + j];
-  if (i == 0) {
-    g[0] = 0, g[1] = c2, g[2] = -c1;
-  } else if (i == 1) {
-    g[0] = -c2, g[1] = 0, g[2] = c0;
+// Every angle is atan2 or asin of entries of a relative rotation A^T B (A, B: global
+// orientations of the proximal and distal bodies). The entry a_i . b_j (columns of A and B)
+// changes under a global rotation increment phi of B by phi . (b_j x a_i), and under the same
+// increment of A by minus that: the gradients are cross products of global columns, with no
+// matrix product and no change of frame.
+
+// s a_i . b_j and its gradient s b_j x a_i for increments of B (A = NULL: the identity).
+static inline aswNum entryG(const aswNum* A, int i, const aswNum* B, int j, aswNum s,
+                            aswNum g[3]) {
+  aswNum a[3] = {0, 0, 0}, bj[3] = {B[j], B[3 + j], B[6 + j]};
+  if (A) {
+    a[0] = A[i], a[1] = A[3 + i], a[2] = A[6 + i];
   } else {
-    g[0] = c1, g[1] = -c0, g[2] = 0;
+    a[i] = 1;
   }
+  aswu_cross3(g, bj, a);
+  aswu_scl3(g, g, s);
+  return s * aswu_dot3(a, bj);
 }
 
-// alpha = atan2(sy * M[iy], sx * M[ix]) and its gradient for left increments of M.
-static aswNum atan2Grad(const aswNum M[9], int iy, aswNum sy, int ix, aswNum sx, aswNum g[3]) {
-  aswNum y = sy * M[iy], x = sx * M[ix], gy[3], gx[3];
-  entryGrad(M, iy, gy);
-  entryGrad(M, ix, gx);
-  aswNum inv = 1 / (x * x + y * y);
-  for (int c = 0; c < 3; c++) g[c] = (x * sy * gy[c] - y * sx * gx[c]) * inv;
-  return atan2(y, x);
+// atan2(y, x) and its gradient from those of y and x.
+static inline aswNum atan2G(aswNum y, const aswNum gy[3], aswNum x, const aswNum gx[3],
+                            aswNum w[3]) {
+  const aswNum inv = 1 / (x * x + y * y);
+  for (int c = 0; c < 3; c++) w[c] = (x * gy[c] - y * gx[c]) * inv;
+  return aswf_atan2(y, x);
 }
 
-// alpha = asin(s * M[i]) and its gradient for left increments of M.
-static aswNum asinGrad(const aswNum M[9], int i, aswNum s, aswNum g[3]) {
-  aswNum x = s * M[i], gi[3];
+// asin(x) and its gradient from that of x (x clamped to [-1, 1]).
+static inline aswNum asinG(aswNum x, const aswNum gx[3], aswNum w[3]) {
   if (x > 1) x = 1;
   if (x < -1) x = -1;
-  entryGrad(M, i, gi);
-  aswNum inv = s / sqrt(fmax(1 - x * x, 1e-300));
-  for (int c = 0; c < 3; c++) g[c] = gi[c] * inv;
-  return asin(x);
+  const aswNum inv = 1 / sqrt(fmax((1 - x) * (1 + x), 1e-300));
+  for (int c = 0; c < 3; c++) w[c] = gx[c] * inv;
+  return aswf_asin(x);
 }
 
 // Proximal and distal body of each angle (alpha_1..3: the trunk and the humerus).
@@ -174,41 +185,39 @@ static const int angleBodies[ASW_NANGLE][2] = {
     {ASW_HUMERUS, ASW_RADIUS}, {ASW_RADIUS, ASW_HAND},    {ASW_RADIUS, ASW_HAND}};
 
 // Angles and w[i] = d alpha_i / d phi_distal (global rotation increment of the distal body;
-// the proximal body gets -w[i]). A left increment eps of R_i^T R_j in frame i is
-// R_i^T (dphi_j - dphi_i), hence w = R_i g.
+// the proximal body gets -w[i]).
 static void angleW(const aswBodies* b, aswNum alpha[ASW_NANGLE], aswNum w[ASW_NANGLE][3]) {
-  aswNum g[3], M[9];
-  // Shoulder: Q = R_h R0^T = Ry(-a1) Rx(a3) Rz(-a2) (flexion, adduction, axial rotation).
-  // A left increment of R_h is a left increment of Q.
-  const aswNum* Rh = b->R[ASW_HUMERUS];
-  aswu_mulMatMatT3(M, Rh, aswk_R0);
-  alpha[0] = atan2Grad(M, 2, -1, 8, 1, w[0]);  // a1 = atan2(-Q02, Q22)
-  alpha[1] = atan2Grad(M, 3, -1, 4, 1, w[1]);  // a2 = atan2(-Q10, Q11)
-  alpha[2] = asinGrad(M, 5, -1, w[2]);         // a3 = asin(-Q12)
+  aswNum gy[3], gx[3];
+  const aswNum *Rh = b->R[ASW_HUMERUS], *Ru = b->R[ASW_ULNA], *Rr = b->R[ASW_RADIUS],
+               *Rp = b->R[ASW_HAND];
+  // Shoulder: Q = R_h R0^T = Ry(-a1) Rx(a3) Rz(-a2) (flexion, adduction, axial rotation), whose
+  // columns are (h_2, h_1, -h_0) (h_j: columns of R_h): Q_ij = e_i . (column of R_h).
+  aswNum y = entryG(NULL, 0, Rh, 0, 1, gy), x = entryG(NULL, 2, Rh, 0, -1, gx);
+  alpha[0] = atan2G(y, gy, x, gx, w[0]);  // a1 = atan2(-Q02, Q22)
+  y = entryG(NULL, 1, Rh, 2, -1, gy), x = entryG(NULL, 1, Rh, 1, 1, gx);
+  alpha[1] = atan2G(y, gy, x, gx, w[1]);  // a2 = atan2(-Q10, Q11)
+  x = entryG(NULL, 1, Rh, 0, 1, gx);
+  alpha[2] = asinG(x, gx, w[2]);  // a3 = asin(-Q12)
 
-  // Elbow: R_h^T R_u = Ry(a4).
-  aswu_mulMatTMat3(M, Rh, b->R[ASW_ULNA]);
-  alpha[3] = atan2Grad(M, 6, -1, 0, 1, g);  // a4 = atan2(-M20, M00)
-  aswu_mulMatVec3(w[3], Rh, g);
+  // Elbow: M = R_h^T R_u = Ry(a4).
+  y = entryG(Rh, 2, Ru, 0, -1, gy), x = entryG(Rh, 0, Ru, 0, 1, gx);
+  alpha[3] = atan2G(y, gy, x, gx, w[3]);  // a4 = atan2(-M20, M00)
 
-  // Radius relative to the humerus: Ry(a5) Rz(a6) Rx(a7).
-  aswu_mulMatTMat3(M, Rh, b->R[ASW_RADIUS]);
-  alpha[4] = atan2Grad(M, 6, -1, 0, 1, g);  // a5 = atan2(-M20, M00)
-  aswu_mulMatVec3(w[4], Rh, g);
-  alpha[5] = asinGrad(M, 3, 1, g);          // a6 = asin(M10)
-  aswu_mulMatVec3(w[5], Rh, g);
-  alpha[6] = atan2Grad(M, 5, -1, 4, 1, g);  // a7 = atan2(-M12, M11)
+  // Radius relative to the humerus: M = R_h^T R_r = Ry(a5) Rz(a6) Rx(a7).
+  y = entryG(Rh, 2, Rr, 0, -1, gy), x = entryG(Rh, 0, Rr, 0, 1, gx);
+  alpha[4] = atan2G(y, gy, x, gx, w[4]);  // a5 = atan2(-M20, M00)
+  x = entryG(Rh, 1, Rr, 0, 1, gx);
+  alpha[5] = asinG(x, gx, w[5]);  // a6 = asin(M10)
+  y = entryG(Rh, 1, Rr, 2, -1, gy), x = entryG(Rh, 1, Rr, 1, 1, gx);
+  alpha[6] = atan2G(y, gy, x, gx, w[6]);  // a7 = atan2(-M12, M11)
   // Pronation runs to -180 deg: put the branch cut at +90 deg (never reached) instead of 180.
   if (alpha[6] > 0.5 * M_PI) alpha[6] -= 2 * M_PI;
-  aswu_mulMatVec3(w[6], Rh, g);
 
-  // Wrist: R_r^T R_p = Ry(a8) Rz(a9).
-  const aswNum* Rr = b->R[ASW_RADIUS];
-  aswu_mulMatTMat3(M, Rr, b->R[ASW_HAND]);
-  alpha[7] = atan2Grad(M, 2, 1, 8, 1, g);   // a8 = atan2(M02, M22)
-  aswu_mulMatVec3(w[7], Rr, g);
-  alpha[8] = atan2Grad(M, 3, 1, 4, 1, g);   // a9 = atan2(M10, M11)
-  aswu_mulMatVec3(w[8], Rr, g);
+  // Wrist: M = R_r^T R_p = Ry(a8) Rz(a9).
+  y = entryG(Rr, 0, Rp, 2, 1, gy), x = entryG(Rr, 2, Rp, 2, 1, gx);
+  alpha[7] = atan2G(y, gy, x, gx, w[7]);  // a8 = atan2(M02, M22)
+  y = entryG(Rr, 1, Rp, 0, 1, gy), x = entryG(Rr, 1, Rp, 1, 1, gx);
+  alpha[8] = atan2G(y, gy, x, gx, w[8]);  // a9 = atan2(M10, M11)
 }
 
 void aswk_angleRotGrad(const aswBodies* b, aswNum alpha[ASW_NANGLE],
@@ -255,28 +264,28 @@ void aswk_angles(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE], a
   }
 }
 
-// Angles a coordinate changes (the rule of aswk_angles: it moves the distal body of the angle but
-// not the proximal one): the shoulder coordinates alpha_1..3, the elbow alpha_4..7, pronation
-// alpha_5..7, the wrist coordinates alpha_8, alpha_9.
-static const unsigned short coordAngles[ASW_NDOF] = {0x007, 0x007, 0x007, 0x078,
-                                                     0x070, 0x180, 0x180};
-
 aswNum aswk_ergonomicGrad(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE],
                           aswNum grad[ASW_NDOF]) {
   // dH/dx_j = sum_i dH/dalpha_i (w_i . axis_j) = axis_j . (sum_i dH/dalpha_i w_i) over the
-  // angles coordinate j changes: a few sums of 3-vectors instead of the 9 x 7 matrix.
+  // angles coordinate j changes (the rule of aswk_angles: it moves the distal body of the
+  // angle but not the proximal one): the shoulder coordinates alpha_1..3, the elbow
+  // alpha_4..7, pronation alpha_5..7, the two wrist coordinates alpha_8, alpha_9. Four sums of
+  // 3-vectors instead of the 9 x 7 matrix.
   aswNum w[ASW_NANGLE][3], dH[ASW_NANGLE];
   angleW(&k->b, alpha, w);
   aswNum H = asw_ergonomic(m, alpha, dH);
-  aswNum s[ASW_NANGLE][3];
-  for (int i = 0; i < ASW_NANGLE; i++) aswu_scl3(s[i], w[i], dH[i]);
-  for (int j = 0; j < ASW_NDOF; j++) {
-    aswNum v[3] = {0, 0, 0};
-    for (int i = 0; i < ASW_NANGLE; i++) {
-      if (coordAngles[j] >> i & 1) aswu_add3(v, v, s[i]);
-    }
-    grad[j] = aswu_dot3(v, k->axis[j]);
+  aswNum sh[3], el[3], fa[3], wr[3];
+  for (int c = 0; c < 3; c++) {
+    sh[c] = dH[0] * w[0][c] + dH[1] * w[1][c] + dH[2] * w[2][c];
+    fa[c] = dH[4] * w[4][c] + dH[5] * w[5][c] + dH[6] * w[6][c];
+    el[c] = dH[3] * w[3][c] + fa[c];
+    wr[c] = dH[7] * w[7][c] + dH[8] * w[8][c];
   }
+  for (int j = 0; j < 3; j++) grad[j] = aswu_dot3(sh, k->axis[j]);
+  grad[3] = aswu_dot3(el, k->axis[3]);
+  grad[4] = aswu_dot3(fa, k->axis[4]);
+  grad[5] = aswu_dot3(wr, k->axis[5]);
+  grad[6] = aswu_dot3(wr, k->axis[6]);
   return H;
 }
 

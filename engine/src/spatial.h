@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "armsweep.h"
+#include "fastmath.h"
 
 static inline void aswu_copy3(aswNum r[3], const aswNum a[3]) {
   r[0] = a[0];
@@ -127,7 +128,9 @@ static inline void aswu_col3(aswNum r[3], const aswNum R[9], int j) {
 
 // Rotation by angle about a unit axis (Rodrigues).
 static inline void aswu_axisAngle(aswNum R[9], const aswNum u[3], aswNum ang) {
-  aswNum c = cos(ang), s = sin(ang), v = 1 - c;
+  aswNum c, s;
+  aswf_sincos(ang, &s, &c);
+  aswNum v = 1 - c;
   R[0] = c + u[0] * u[0] * v;
   R[1] = u[0] * u[1] * v - u[2] * s;
   R[2] = u[0] * u[2] * v + u[1] * s;
@@ -197,19 +200,22 @@ static inline void aswu_orthonormalize(aswNum R[9]) {
 
 // Elementary rotations.
 static inline void aswu_rotX(aswNum R[9], aswNum a) {
-  aswNum c = cos(a), s = sin(a);
+  aswNum c, s;
+  aswf_sincos(a, &s, &c);
   aswNum M[9] = {1, 0, 0, 0, c, -s, 0, s, c};
   memcpy(R, M, sizeof(M));
 }
 
 static inline void aswu_rotY(aswNum R[9], aswNum a) {
-  aswNum c = cos(a), s = sin(a);
+  aswNum c, s;
+  aswf_sincos(a, &s, &c);
   aswNum M[9] = {c, 0, s, 0, 1, 0, -s, 0, c};
   memcpy(R, M, sizeof(M));
 }
 
 static inline void aswu_rotZ(aswNum R[9], aswNum a) {
-  aswNum c = cos(a), s = sin(a);
+  aswNum c, s;
+  aswf_sincos(a, &s, &c);
   aswNum M[9] = {c, -s, 0, s, c, 0, 0, 0, 1};
   memcpy(R, M, sizeof(M));
 }

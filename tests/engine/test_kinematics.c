@@ -539,7 +539,7 @@ Test(kinematics, fused_ergonomic_gradient) {
   aswModel m;
   fixture_paperKinematics(&m);
   unsigned long long rng = 0x5eed0016u;
-  const double h = 1e-6;
+  const double h = 1e-4;
   FdStat sf;
   fdInit(&sf);
   double worst = 0;
@@ -560,16 +560,18 @@ Test(kinematics, fused_ergonomic_gradient) {
       for (int i = 0; i < ASW_NANGLE; i++)
         ref[j] += dH[i] * da[i * ASW_NDOF + j];
       gmax = fmax(gmax, fabs(ref[j]));
-      aswPose pp = p, pm = p;
-      aswKin kp, km;
-      double ap[ASW_NANGLE], am[ASW_NANGLE];
-      stepPose(&pp, j, h);
-      stepPose(&pm, j, -h);
-      aswk_forward(&m, &pp, &kp);
-      aswk_forward(&m, &pm, &km);
-      aswk_angles(&m, &kp, ap, NULL);
-      aswk_angles(&m, &km, am, NULL);
-      fd[j] = (asw_ergonomic(&m, ap, NULL) - asw_ergonomic(&m, am, NULL)) / (2 * h);
+      // Five-point stencil (fourth order): rounding of H stays far below the tolerance.
+      double Hs[4];
+      for (int q = 0; q < 4; q++) {
+        aswPose pq = p;
+        aswKin kq;
+        double aq[ASW_NANGLE];
+        stepPose(&pq, j, (q < 2 ? q - 2 : q - 1) * h);  // -2h, -h, +h, +2h
+        aswk_forward(&m, &pq, &kq);
+        aswk_angles(&m, &kq, aq, NULL);
+        Hs[q] = asw_ergonomic(&m, aq, NULL);
+      }
+      fd[j] = (Hs[0] - 8 * Hs[1] + 8 * Hs[2] - Hs[3]) / (12 * h);
     }
     for (int j = 0; j < ASW_NDOF; j++)
       worst = fmax(worst, fabs(grad[j] - ref[j]) / fmax(gmax, 1e-300));
