@@ -15,6 +15,10 @@ BUILD    ?= build
 CC       ?= gcc
 CXX      ?= g++
 OPT      ?= -O2
+# The engine and the geometry kernels (the per-frame work) are built with more optimization.
+# -fno-math-errno lets sqrt and friends compile to single instructions; nothing reads errno.
+# Neither flag reassociates floating-point arithmetic: results are those of -O2.
+KERNEL_OPT ?= -O3 -fno-math-errno
 SANITIZE ?=
 WERROR   ?=
 VERSION  := 0.1.0
@@ -124,6 +128,8 @@ endef
 $(foreach d,$(TEST_DIRS),$(eval $(call TEST_template,$(notdir $(patsubst %/,%,$(d))))))
 
 $(BUILD)/obj/tests/%.o: CFLAGS_ALL += -Itests/common -Iengine/src -Wno-missing-prototypes
+
+$(BUILD)/obj/engine/%.o $(BUILD)/obj/geometry/%.o: CFLAGS_ALL += $(KERNEL_OPT)
 
 # The study runner reuses the engine's internal YAML validator and unit table (engine/src).
 $(BUILD)/obj/studies/%.o: CFLAGS_ALL += -Iengine/src

@@ -78,11 +78,13 @@ static inline aswNum mind(aswNum x, aswNum y) {
   return x < y ? x : y;
 }
 
+// 1 when every entry is finite: v * 0 is 0 for finite v and NaN for an infinity or a NaN, and
+// the sum keeps a NaN (two instructions an entry and no branch, instead of isfinite's test).
 static int allFinite(const aswNum* v, int n) {
-  for (int i = 0; i < n; i++) {
-    if (!isfinite(v[i])) return 0;
-  }
-  return 1;
+  aswNum z = 0;
+  for (int i = 0; i < n; i++)
+    z += v[i] * 0.0;
+  return z == 0;
 }
 
 static aswNum normInf(const aswNum* v, int n) {
@@ -1004,17 +1006,11 @@ static int lpWarmStart(lpWork* w, const aswLpBasis* bs, const aswNum* cost) {
   return 1;
 }
 
-aswStatus aswu_lpSolveWarm(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpBasis* basis,
-                           const aswNum* cost, const aswNum* A, const aswNum* b, const aswNum* l,
-                           const aswNum* u, int m, int n, const aswLpOption* opt) {
-  aswStatus st = lpCheck(cost, A, b, l, u, m, n);
-  if (st != ASW_OK) return st;
-  if (!x) return ASW_ERR_INVALID;
-  aswLpOption defopt;
-  if (!opt) {
-    aswu_lpDefaultOption(&defopt);
-    opt = &defopt;
-  }
+// The solve behind aswu_lpSolveWarm, for arguments already checked (lpCheck, x non-NULL, opt
+// non-NULL). info->infeasibility is computed only when full is set.
+static void lpSolveCore(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpBasis* basis,
+                        const aswNum* cost, const aswNum* A, const aswNum* b, const aswNum* l,
+                        const aswNum* u, int m, int n, const aswLpOption* opt, int full) {
   lpWork w;
   w.m = m, w.n = n, w.nv = n + m, w.A = A, w.b = b;
   // Tolerance scales (docs/solvers.md, "Tolerances").
@@ -1098,10 +1094,24 @@ aswStatus aswu_lpSolveWarm(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, asw
     info->iterations_phase1 = iters1;
     info->warm = warm;
     info->objective = dot(cost, x, n);
-    for (int i = 0; i < m; i++) {
+    for (int i = 0; full && i < m; i++) {
       info->infeasibility = maxd(info->infeasibility, fabs(dot(A + i * n, x, n) - b[i]));
     }
   }
+}
+
+aswStatus aswu_lpSolveWarm(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpBasis* basis,
+                           const aswNum* cost, const aswNum* A, const aswNum* b, const aswNum* l,
+                           const aswNum* u, int m, int n, const aswLpOption* opt) {
+  aswStatus st = lpCheck(cost, A, b, l, u, m, n);
+  if (st != ASW_OK) return st;
+  if (!x) return ASW_ERR_INVALID;
+  aswLpOption defopt;
+  if (!opt) {
+    aswu_lpDefaultOption(&defopt);
+    opt = &defopt;
+  }
+  lpSolveCore(x, y, d, info, basis, cost, A, b, l, u, m, n, opt, 1);
   return ASW_OK;
 }
 
@@ -1114,6 +1124,18 @@ static aswNum rowScale(const aswNum* W, int j, int n, const aswNum* extra, int n
   for (int e = 0; e < nextra; e++)
     s = maxd(s, fabs(extra[e]));
   return s > 0 ? s : 1.0;
+}
+
+// dst = src / rs (n entries), by one reciprocal unless rs is so small that it overflows.
+static void scaleRow(aswNum* dst, const aswNum* src, int n, aswNum rs) {
+  const aswNum inv = 1 / rs;
+  if (inv < HUGE_VAL) {
+    for (int i = 0; i < n; i++)
+      dst[i] = src[i] * inv;
+  } else {
+    for (int i = 0; i < n; i++)
+      dst[i] = src[i] / rs;
+  }
 }
 
 aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, aswLpBasis* basis,
@@ -1145,15 +1167,15 @@ aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, aswLpBasis* ba
   const int nc = n + 1;
   for (int j = 0; j < k; j++) {
     aswNum bj = b[j] / bmax, rs = rowScale(W, j, n, &bj, 1);
-    for (int i = 0; i < n; i++)
-      Alp[j * nc + i] = W[j * n + i] / rs;
+    scaleRow(Alp + j * nc, W + j * n, n, rs);
     Alp[j * nc + n] = -bj / rs;
   }
   for (int i = 0; i < n; i++)
     cost[i] = 0, l[i] = 0, u[i] = 1;
   cost[n] = -1, l[n] = 0, u[n] = HUGE_VAL;
   aswLpInfo li;
-  aswu_lpSolveWarm(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp);
+  // W and b are checked and the scaled copy is finite: the LP needs no further checks.
+  lpSolveCore(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp, 0);
   info->lp_iterations = li.iterations;
   if (li.status != ASW_SOLVE_OPTIMAL) {
     // The LP is feasible (u = 0, t = 0) and bounded (b != 0): anything else is trouble.
@@ -1216,8 +1238,7 @@ aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis*
   aswNum rhs[QP_MAXK], x[QP_MAXN + 2];
   for (int j = 0; j < k; j++) {
     aswNum ex[2] = {g[j], b[j]}, rs = rowScale(W, j, n, ex, 2);
-    for (int i = 0; i < n; i++)
-      Alp[j * nc + i] = W[j * n + i] / rs;
+    scaleRow(Alp + j * nc, W + j * n, n, rs);
     Alp[j * nc + n] = g[j] / rs;
     if (!T_nonneg) Alp[j * nc + n + 1] = -g[j] / rs;
     rhs[j] = b[j] / rs;
@@ -1227,7 +1248,7 @@ aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis*
   cost[n] = -1, l[n] = 0, u[n] = HUGE_VAL;
   if (!T_nonneg) cost[n + 1] = 1, l[n + 1] = 0, u[n + 1] = HUGE_VAL;
   aswLpInfo li;
-  aswu_lpSolveWarm(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp);
+  lpSolveCore(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp, 0);
   *T = 0;
   memset(a, 0, sizeof(aswNum) * (size_t)n);
   if (li.status == ASW_SOLVE_OPTIMAL) {

@@ -376,6 +376,7 @@ Test(dynamics, power_balance_along_turn, .timeout = 300) {
   for (double t0 = 1.0; t0 < 7.01; t0 += 0.5) {
     double KE[3];
     aswFrame fm;
+    memset(&fm, 0, sizeof(fm));
     for (int s = -1; s <= 1; s++) {
       aswFrame f;
       turnFrame(&T, t0 + s * dt, &f);

@@ -1251,7 +1251,7 @@ Test(qp, demand_vs_bisection_and_glpk, .timeout = 300) {
     // GLPK: min s s.t. W a = b, a_i - s <= 0, a >= 0.
     const int n = p.n, k = p.k, nc = n + 1, mr = k + n;
     double A[(ASW_QP_MAXK + ASW_QP_MAXN) * (ASW_QP_MAXN + 1)] = {0}, rhs[ASW_QP_MAXK + ASW_QP_MAXN];
-    double cst[ASW_QP_MAXN + 1] = {0}, l[ASW_QP_MAXN + 1] = {0}, u[ASW_QP_MAXN + 1], xg[64], og;
+    double cst[ASW_QP_MAXN + 1] = {0}, l[ASW_QP_MAXN + 1] = {0}, u[ASW_QP_MAXN + 1], xg[64], og = NAN;
     int le[ASW_QP_MAXK + ASW_QP_MAXN] = {0};
     for (int j = 0; j < k; j++) {
       for (int i = 0; i < n; i++)
