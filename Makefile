@@ -130,6 +130,8 @@ $(foreach d,$(TEST_DIRS),$(eval $(call TEST_template,$(notdir $(patsubst %/,%,$(
 $(BUILD)/obj/tests/%.o: CFLAGS_ALL += -Itests/common -Iengine/src -Wno-missing-prototypes
 
 $(BUILD)/obj/engine/%.o $(BUILD)/obj/geometry/%.o: CFLAGS_ALL += $(KERNEL_OPT)
+# The cockpit geometry shares the engine's sincos (engine/src/fastmath.h).
+$(BUILD)/obj/geometry/cockpit.o: CFLAGS_ALL += -Iengine/src
 
 # The study runner reuses the engine's internal YAML validator and unit table (engine/src).
 $(BUILD)/obj/studies/%.o: CFLAGS_ALL += -Iengine/src

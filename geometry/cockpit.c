@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "armsweep.h"
+#include "fastmath.h"
 
 void asw_defaultCockpit(aswCockpit* c) {
   // docs/cockpit.md "Default layout": a compact 380 mm wheel (diameter) 25 deg from vertical,
@@ -33,12 +34,13 @@ void asw_defaultCockpit(aswCockpit* c) {
 void asw_knobPose(const aswCockpit* c, aswNum theta, aswNum point[3], aswNum axis[3],
                   aswNum tangent[3], aswNum dpoint[3], aswNum ddpoint[3]) {
   // Wheel axis n toward the driver; in-plane "12 o'clock" e_up and "9 o'clock" e_left.
-  const aswNum st = sin(c->tilt), ct = cos(c->tilt);
+  aswNum st, ct, cp, sp;
+  aswf_sincos(c->tilt, &st, &ct);
   const aswNum n[3] = {-ct, 0, st};
   const aswNum up[3] = {st, 0, ct};
   const aswNum left[3] = {0, 1, 0};
   const aswNum psi = c->knob_angle + theta;  // counterclockwise seen by the driver = about n
-  const aswNum cp = cos(psi), sp = sin(psi);
+  aswf_sincos(psi, &sp, &cp);
   const aswNum rr = c->radius + c->knob_offset;
   const aswNum ymir = (c->side == ASW_LEFT) ? -1 : 1;
   for (int i = 0; i < 3; i++) {

@@ -11,12 +11,15 @@
 #include "qp.h"
 
 // What asw_solveFrame computed at its final posture and asw_solveLoads needs again on the same
-// frame: kinematics, body twists and the factored grip Jacobian. asw_solveLoads uses it only
-// when the frame's pose and grip target are bitwise those it was made for.
+// frame: grip target, kinematics, body twists and the factored grip Jacobian. asw_solveLoads
+// uses it only when the frame's pose, wheel angle and cockpit are bitwise those it was made
+// for.
 typedef struct aswPostureCache_ {
   int valid;
   aswPose pose;
-  aswGrip grip;
+  aswNum theta;
+  aswCockpit cockpit;
+  aswGrip grip;                 // asw_grip(&cockpit, theta)
   aswKin k;
   aswNullSpace ns;
   aswNum rcond;                 // a lower bound of aswn_factor's pivot ratio for ns

@@ -181,24 +181,40 @@ static aswNum reactions(const aswModel* m, const aswGrip* g, const aswKin* k,
   return res / fmax(scale, 1e-300);
 }
 
+// Bitwise equality of two cockpits, member by member (no padding compared).
+static int sameCockpit(const aswCockpit* a, const aswCockpit* b) {
+  return memcmp(a->center, b->center, sizeof(a->center)) == 0 &&
+         memcmp(&a->tilt, &b->tilt, sizeof(aswNum)) == 0 &&
+         memcmp(&a->radius, &b->radius, sizeof(aswNum)) == 0 &&
+         memcmp(&a->knob_angle, &b->knob_angle, sizeof(aswNum)) == 0 &&
+         memcmp(&a->knob_offset, &b->knob_offset, sizeof(aswNum)) == 0 &&
+         memcmp(&a->knob_height, &b->knob_height, sizeof(aswNum)) == 0 &&
+         memcmp(a->hand_axis, b->hand_axis, sizeof(a->hand_axis)) == 0 && a->side == b->side;
+}
+
 int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpit* c,
                       const aswSteering* s, const aswFrame* f, const aswPostureCache* pc,
                       aswLoadProblem* P) {
   const int n = m->nmus;
+  int hit = 0;
   P->n = n;
-  asw_grip(c, f->theta, &P->g);
-  // Kinematics, body twists and the null space of the grip Jacobian: from the posture solver
-  // when it left them for exactly this pose and grip target, else computed here.
+  // Grip target, kinematics, body twists and the null space of the grip Jacobian: from the
+  // posture solver when it left them for exactly this pose, wheel angle and cockpit, else
+  // computed here.
   aswNum Jloc[ASW_NQ * ASW_NDOF];
   const aswNum* J = Jloc;
   if (pc && pc->valid && memcmp(&pc->pose, &f->pose, sizeof(aswPose)) == 0 &&
-      memcmp(&pc->grip, &P->g, sizeof(aswGrip)) == 0) {
+      memcmp(&pc->theta, &f->theta, sizeof(aswNum)) == 0 &&
+      sameCockpit(&pc->cockpit, c)) {
     if (pc->rcond < 1e-12) return -1;
+    hit = 1;
+    P->g = pc->grip;
     P->k = pc->k;
     P->ns = pc->ns;
     J = pc->J;
   } else {
     aswNum gv[ASW_NGRIP], G[ASW_NGRIP * ASW_NDOF];
+    asw_grip(c, f->theta, &P->g);
     aswk_forward(m, &f->pose, &P->k);
     aswk_jacobian(&P->k, Jloc);
     aswk_grip(&P->k, &P->g, gv, G);
@@ -262,7 +278,7 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
     P->length[i] = mp->l;
     P->vel[i] = aswu_dot3(mp->e, dv);
     const aswNum x = mp->l / m->mus[i].l0, vn = P->vel[i] / m->vel_scale;
-    const aswNum fa = m->mus[i].F0 * asw_f1(x) * asw_f2(vn), fp = m->mus[i].F0 * asw_f3(x);
+    const aswNum fa = m->mus[i].F0 * aswm_f1(x) * aswm_f2(vn), fp = m->mus[i].F0 * aswm_f3(x);
     P->Fact[i] = fa;
     P->Fpas[i] = fp;
     aswNum w0 = 0, w1 = 0, w2 = 0;
@@ -288,7 +304,7 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
   P->b[2] = P->yr - f->torque_required;
   P->nrow = (s && s->mode == ASW_KNOB_TORQUE) ? 3 : 2;
   (void)o;
-  return 0;
+  return hit;
 }
 
 
@@ -459,7 +475,7 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
   if (n <= 0 || n > ASW_QP_MAXN) return ASW_ERR_INVALID;
   aswLoadProblem prob;
   aswLoadProblem* P = &prob;
-  if (aswd_buildProblem(m, o, c, s, f, &d->pc, P) != 0) {
+  if (aswd_buildProblem(m, o, c, s, f, &d->pc, P) < 0) {
     f->status = ASW_FRAME_NO_CONVERGENCE;
     return ASW_OK;
   }

@@ -27,9 +27,9 @@ typedef struct aswLoadProblem_ {
   aswNullSpace ns;                // factorization of the grip Jacobian
 } aswLoadProblem;
 
-// Build the problem W a = b (0 <= a <= 1) of a solved frame; 0 on success, -1 when the grip
-// Jacobian is singular. pc (nullable): the posture solver's kinematics, used when they belong
-// to this frame's pose and grip target.
+// Build the problem W a = b (0 <= a <= 1) of a solved frame: 0 when computed, 1 when the
+// kinematics came from pc, -1 when the grip Jacobian is singular. pc (nullable): the posture
+// solver's kinematics, used when they belong to this frame's pose, wheel angle and cockpit.
 int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpit* c,
                       const aswSteering* s, const aswFrame* f, const aswPostureCache* pc,
                       aswLoadProblem* P);

@@ -3,8 +3,12 @@
 #ifndef ASW_MUSCLE_H
 #define ASW_MUSCLE_H
 
+#include <math.h>
+
 #include "armsweep.h"
+#include "fastmath.h"
 #include "kinematics.h"
+#include "spatial.h"
 
 typedef struct aswMusPath_ {
   aswNum p[2][3];  // origin and insertion, global [m]
@@ -12,20 +16,83 @@ typedef struct aswMusPath_ {
   aswNum l;        // length [m]
 } aswMusPath;
 
+// The curves of Eq. 7 (asw_f1..3 of armsweep.h), inline for the per-frame muscle loop.
+static inline aswNum aswm_f1(aswNum x) {
+  // exp(-40 (x - 0.95)^4 + (x - 0.95)^2); peak 1 at x = 0.95.
+  aswNum d = x - 0.95, d2 = d * d;
+  return exp(-40 * d2 * d2 + d2);
+}
+
+static inline aswNum aswm_f2(aswNum v) {
+  // 1.6 - 1.6 exp(-1.1 / (1 - v)^4 + 0.1 / (1 - v)^2), v > 0 lengthening. The raw formula is
+  // singular at v = 1 (its limit from below is 1.6) and, being even in (1 - v), falls again
+  // beyond it; it also dips below 0 for v < -3.7. Kept: 1.6 for v >= 1 and max(0, raw)
+  // below, continuous and non-decreasing everywhere (docs/model.md).
+  if (!(v < 1)) return 1.6;
+  aswNum u = 1 - v, u2 = u * u;
+  aswNum f = 1.6 - 1.6 * exp(-1.1 / (u2 * u2) + 0.1 / u2);
+  return f > 0 ? f : 0;
+}
+
+static inline aswNum aswm_f3(aswNum x) {
+  // 1.3 atan(0.1 (x - 0.22)^10). The even power would make a slack muscle (x < 0.22) pull
+  // again: zero there.
+  if (!(x > 0.22)) return 0;
+  aswNum d = x - 0.22, d2 = d * d, d4 = d2 * d2, d8 = d4 * d4;
+  return 1.3 * aswf_atan2(0.1 * d8 * d2, 1.0);
+}
+
 // Path of muscle i at body poses b.
-void aswm_path(const aswModel* m, const aswBodies* b, int i, aswMusPath* mp);
+static inline void aswm_path(const aswModel* m, const aswBodies* b, int i, aswMusPath* mp) {
+  for (int end = 0; end < 2; end++) {
+    const int body = m->mus[i].body[end];
+    if (body < 0) {
+      aswu_copy3(mp->p[end], m->mus[i].point[end]);
+    } else {
+      aswu_mulMatVec3(mp->p[end], b->R[body], m->mus[i].point[end]);
+      aswu_add3(mp->p[end], mp->p[end], b->pos[body]);
+    }
+  }
+  aswu_sub3(mp->e, mp->p[1], mp->p[0]);
+  mp->l = aswu_normalize3(mp->e);
+}
 
 // Moments mu_j = org_j x axis_j of the joint axes about the origin [m], once per posture: the
 // velocity of a point p moved by coordinate j at unit rate is axis_j x p + mu_j.
 void aswm_jointMoments(const aswKin* k, aswNum mu[ASW_NDOF][3]);
 
 // The joint coordinates that move exactly one end of muscle i: [*j0, *j0 + count), count
-// returned (the moment arms of all the others are 0).
-int aswm_armRange(const aswModel* m, int i, int* j0);
+// returned (the moment arms of all the others are 0). The coordinates are ordered by the first
+// body they move (aswk_firstBody), so the ones that move body b but not body a < b (a = -1: the
+// trunk) are the contiguous range [firstCoord[a + 1], firstCoord[b + 1]), firstCoord[b] being
+// the first coordinate that moves body b (b = 4: past the hand).
+static inline int aswm_armRange(const aswModel* m, int i, int* j0) {
+  static const int firstCoord[ASW_NBODY + 1] = {0, 3, 4, 5, 7};
+  const int b0 = m->mus[i].body[0], b1 = m->mus[i].body[1];
+  const int lo = b0 < b1 ? b0 : b1, hi = b0 < b1 ? b1 : b0;
+  *j0 = firstCoord[lo + 1];
+  return firstCoord[hi + 1] - *j0;
+}
 
 // Moment arms r_j = -dl/dx_j of muscle i (7 joint coordinates) [m per rad]; mu from
 // aswm_jointMoments of the same kinematics.
-void aswm_arms(const aswModel* m, const aswKin* k, const aswNum mu[ASW_NDOF][3], int i,
-               const aswMusPath* mp, aswNum arm[ASW_NDOF]);
+static inline void aswm_arms(const aswModel* m, const aswKin* k, const aswNum mu[ASW_NDOF][3],
+                             int i, const aswMusPath* mp, aswNum arm[ASW_NDOF]) {
+  // dl/dx_j = e . (v1_j - v0_j), v_j = axis_j x p + mu_j the velocity of an end point that
+  // coordinate j moves (bodies aswk_firstBody[j] .. hand), zero otherwise. e . (axis x p) =
+  // axis . (p x e). A coordinate that moves both ends moves the muscle rigidly: it adds
+  // axis . ((p1 - p0) x e) = 0, so only the coordinates that move exactly the distal end count
+  // (aswm_armRange); the others get 0.
+  int j0;
+  const int nj = aswm_armRange(m, i, &j0);
+  const int end = m->mus[i].body[1] > m->mus[i].body[0] ? 1 : 0;  // the distal end
+  aswNum c[3];
+  aswu_cross3(c, mp->p[end], mp->e);
+  for (int j = 0; j < ASW_NDOF; j++) arm[j] = 0;
+  for (int j = j0; j < j0 + nj; j++) {
+    const aswNum dl = aswu_dot3(k->axis[j], c) + aswu_dot3(mu[j], mp->e);
+    arm[j] = end ? -dl : dl;  // r = -dl/dx; an origin on the distal body lengthens as it moves
+  }
+}
 
 #endif  // ASW_MUSCLE_H

@@ -600,13 +600,14 @@ static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* op
   memset(f, 0, sizeof(*f));
   f->theta = theta;
   f->status = ASW_FRAME_OK;
-  asw_referencePose(&f->pose);
-  asw_bodiesFromPose(m, &f->pose, &f->bodies);
   d->frames++;
 
-  // Beyond the arm's reach no posture exists: report it without iterating.
+  // Beyond the arm's reach no posture exists: report it without iterating. A frame without a
+  // posture carries the reference posture.
   if (!isfinite(theta) || aswu_norm3(tg.point) > aswk_maxReach(m) * (1 - 1e-12)) {
     f->status = ASW_FRAME_OUT_OF_REACH;
+    asw_referencePose(&f->pose);
+    asw_bodiesFromPose(m, &f->pose, &f->bodies);
     d->warm = 0;
     return ASW_OK;
   }
@@ -637,6 +638,8 @@ static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* op
     f->iterations += iters;
     if (!solved) {
       f->status = feasible ? ASW_FRAME_NO_CONVERGENCE : ASW_FRAME_OUT_OF_REACH;
+      asw_referencePose(&f->pose);
+      asw_bodiesFromPose(m, &f->pose, &f->bodies);
       d->warm = 0;
       return ASW_OK;
     }
@@ -844,6 +847,8 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   if (pc) {
     pc->valid = 1;
     pc->pose = *p;
+    pc->theta = theta;
+    pc->cockpit = *c;
     pc->grip = *tg;
     pc->k = e0->k;
     pc->ns = ns;

@@ -155,11 +155,13 @@ static inline void aswu_expRot(aswNum R[9], const aswNum w[3]) {
 
 // Rotation vector w with exp([w]x) = R (angle in [0, pi]).
 static inline void aswu_logRot(aswNum w[3], const aswNum R[9]) {
+  // cos th from the trace, sin th = |v| / 2 from the skew part (v = 2 sin th axis): th by atan2
+  // is accurate at every angle (acos of the trace loses half the digits near 0).
   aswNum c = 0.5 * (R[0] + R[4] + R[8] - 1);
   if (c > 1) c = 1;
   if (c < -1) c = -1;
-  aswNum th = acos(c);
   aswNum v[3] = {R[7] - R[5], R[2] - R[6], R[3] - R[1]};
+  aswNum th = aswf_atan2(0.5 * aswu_norm3(v), c);
   if (th < 1e-6) {
     // sin(th)/th ~ 1 - th^2/6
     aswu_scl3(w, v, 0.5 * (1 + th * th / 6));

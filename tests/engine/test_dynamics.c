@@ -185,12 +185,17 @@ Test(dynamics, posture_cache_gives_the_same_problem, .timeout = 120) {
     turnFrame(&T, i * 0.01, &f);
     cr_assert(T.d->pc.valid, "no kinematics left by asw_solveFrame at frame %d", i);
     aswLoadProblem P1, P2, P3, P4;
-    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &f, &T.d->pc, &P1), 0);
+    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &f, &T.d->pc, &P1), 1,
+                 "the cache was not used at frame %d", i);
     cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &f, NULL, &P2), 0);
     cr_assert(sameProblem(&P1, &P2), "cached and computed problems differ at frame %d", i);
     aswFrame g = f;
     g.pose.elbow = nextafter(g.pose.elbow, 10.0);
     cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &g, &T.d->pc, &P3), 0);
+    aswCockpit c2 = T.c;
+    c2.knob_height = nextafter(c2.knob_height, 1.0);
+    cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &c2, &T.st, &f, &T.d->pc, &P4), 0,
+                 "a changed cockpit was served from the cache at frame %d", i);
     cr_assert_eq(aswd_buildProblem(&T.m, &T.lo, &T.c, &T.st, &g, NULL, &P4), 0);
     cr_assert(sameProblem(&P3, &P4), "a moved pose was served from the cache at frame %d", i);
     differ += !sameProblem(&P1, &P3);
