@@ -289,6 +289,200 @@ aswNum aswk_ergonomicGrad(const aswModel* m, const aswKin* k, aswNum alpha[ASW_N
   return H;
 }
 
+//------------------------------------------------------------------------------------------------
+// Directional second derivatives of the Lagrangian (docs/model.md §8).
+
+// The entries behind each angle, as written out in angleW: alpha = atan2(y, x) or asin(x) with
+// y = sy a_iy . b_jy and x = sx a_ix . b_jx, a_* columns of the proximal body's orientation
+// (the identity for the trunk, -1) and b_* of the distal one's.
+typedef struct {
+  int prox, dist, isAsin;
+  int yi, yj, xi, xj;
+  aswNum sy, sx;
+} AngleDef;
+
+static const AngleDef angleDefs[ASW_NANGLE] = {
+    {-1, ASW_HUMERUS, 0, 0, 0, 2, 0, 1, -1},          {-1, ASW_HUMERUS, 0, 1, 2, 1, 1, -1, 1},
+    {-1, ASW_HUMERUS, 1, 0, 0, 1, 0, 0, 1},           {ASW_HUMERUS, ASW_ULNA, 0, 2, 0, 0, 0, -1, 1},
+    {ASW_HUMERUS, ASW_RADIUS, 0, 2, 0, 0, 0, -1, 1},  {ASW_HUMERUS, ASW_RADIUS, 1, 0, 0, 1, 0, 0, 1},
+    {ASW_HUMERUS, ASW_RADIUS, 0, 1, 2, 1, 1, -1, 1},  {ASW_RADIUS, ASW_HAND, 0, 0, 2, 2, 2, 1, 1},
+    {ASW_RADIUS, ASW_HAND, 0, 1, 0, 1, 1, 1, 1}};
+
+// Column c of R (NULL: the identity) into v.
+static inline void column(const aswNum* R, int c, aswNum v[3]) {
+  if (R) {
+    v[0] = R[c], v[1] = R[3 + c], v[2] = R[6 + c];
+  } else {
+    v[0] = v[1] = v[2] = 0;
+    v[c] = 1;
+  }
+}
+
+// An entry E = s a . b of a relative rotation with its gradient g = s b x a.
+typedef struct {
+  aswNum a[3], b[3], ab, s;
+} Entry;
+
+static inline void entrySet(Entry* e, const aswNum* A, int i, const aswNum* B, int j, aswNum s) {
+  column(A, i, e->a);
+  column(B, j, e->b);
+  e->ab = aswu_dot3(e->a, e->b);
+  e->s = s;
+}
+
+// Rates of E and g under angular velocities wa (proximal body) and wb (distal): dE = (wb - wa)
+// . g and, from (wb x b) x a + b x (wa x a) = b (wb . a) - a (wa . b) + (wa - wb) (a . b),
+// dg = s (b (wb . a) - a (wa . b) - rel (a . b)) with rel = wb - wa.
+static inline void entryRate(const Entry* e, const aswNum g[3], const aswNum wa[3],
+                             const aswNum wb[3], const aswNum rel[3], aswNum* dE, aswNum dg[3]) {
+  const aswNum wba = aswu_dot3(wb, e->a), wab = aswu_dot3(wa, e->b);
+  *dE = aswu_dot3(rel, g);
+  for (int c = 0; c < 3; c++) dg[c] = e->s * (e->b[c] * wba - e->a[c] * wab - rel[c] * e->ab);
+}
+
+// Angular velocity Om_b and moment M_b of every body for joint rates z (point velocities
+// Om_b x p + M_b; mu_j = org_j x axis_j).
+static void bodyRates(const aswKin* k, const aswNum mu[ASW_NDOF][3], const aswNum z[ASW_NDOF],
+                      aswNum Om[ASW_NBODY][3], aswNum Mb[ASW_NBODY][3]) {
+  for (int c = 0; c < 3; c++) {
+    aswNum o = 0, mm = 0;
+    for (int j = 0; j < 3; j++) o += k->axis[j][c] * z[j], mm += mu[j][c] * z[j];
+    Om[ASW_HUMERUS][c] = o, Mb[ASW_HUMERUS][c] = mm;
+    o += k->axis[3][c] * z[3], mm += mu[3][c] * z[3];
+    Om[ASW_ULNA][c] = o, Mb[ASW_ULNA][c] = mm;
+    o += k->axis[4][c] * z[4], mm += mu[4][c] * z[4];
+    Om[ASW_RADIUS][c] = o, Mb[ASW_RADIUS][c] = mm;
+    o += k->axis[5][c] * z[5] + k->axis[6][c] * z[6];
+    mm += mu[5][c] * z[5] + mu[6][c] * z[6];
+    Om[ASW_HAND][c] = o, Mb[ASW_HAND][c] = mm;
+  }
+}
+
+#define ASWK_MAXDIR 8
+
+void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip,
+                         const aswNum lam[ASW_NGRIP], const aswNum z[][ASW_NDOF], int nd,
+                         aswNum Kz[][ASW_NDOF]) {
+  const aswBodies* bd = &k->b;
+  aswNum alpha[ASW_NANGLE], w[ASW_NANGLE][3], dH[ASW_NANGLE], d2H[ASW_NANGLE];
+  angleW(bd, alpha, w);
+  asw_ergonomic(m, alpha, dH);
+  for (int i = 0; i < ASW_NANGLE; i++) {
+    // Eq. 1: H_i = w (a - aM)^4 / da^4, so H_i'' = 12 w (a - aM)^2 / da^4.
+    const aswNum mid = 0.5 * (m->alpha_max[i] + m->alpha_min[i]);
+    const aswNum half = 0.5 * (m->alpha_max[i] - m->alpha_min[i]);
+    const aswNum u = (alpha[i] - mid) / half;
+    d2H[i] = 12 * m->weight[i] * u * u / (half * half);
+  }
+  aswNum mu[ASW_NDOF][3];
+  for (int j = 0; j < ASW_NDOF; j++) aswu_cross3(mu[j], k->org[j], k->axis[j]);
+  for (int q0 = 0; q0 < nd; q0 += ASWK_MAXDIR) {
+    const int nq = nd - q0 < ASWK_MAXDIR ? nd - q0 : ASWK_MAXDIR;
+    aswNum Om[ASWK_MAXDIR][ASW_NBODY][3], Mb[ASWK_MAXDIR][ASW_NBODY][3];
+    for (int q = 0; q < nq; q++) bodyRates(k, (const aswNum(*)[3])mu, z[q0 + q], Om[q], Mb[q]);
+
+    // Rates of the group sums of aswk_ergonomicGrad (shoulder, elbow, forearm, wrist):
+    // d(dH_i w_i) = H_i'' dalpha_i w_i + dH_i dw_i, dalpha_i = w_i . (Om_distal - Om_proximal).
+    static const int angleGroup[ASW_NANGLE] = {0, 0, 0, 1, 2, 2, 2, 3, 3};
+    const aswNum zero[3] = {0, 0, 0};
+    aswNum dS[ASWK_MAXDIR][4][3];
+    memset(dS, 0, sizeof(dS));
+    for (int i = 0; i < ASW_NANGLE; i++) {
+      const AngleDef* ad = &angleDefs[i];
+      const aswNum* RA = ad->prox >= 0 ? bd->R[ad->prox] : NULL;
+      const aswNum* RB = bd->R[ad->dist];
+      Entry ex, ey;
+      aswNum gx[3], gy[3] = {0, 0, 0}, x, y = 0;
+      entrySet(&ex, RA, ad->xi, RB, ad->xj, ad->sx);
+      aswu_cross3(gx, ex.b, ex.a);
+      aswu_scl3(gx, gx, ad->sx);
+      x = ad->sx * ex.ab;
+      if (!ad->isAsin) {
+        entrySet(&ey, RA, ad->yi, RB, ad->yj, ad->sy);
+        aswu_cross3(gy, ey.b, ey.a);
+        aswu_scl3(gy, gy, ad->sy);
+        y = ad->sy * ey.ab;
+      }
+      const int gi = angleGroup[i];
+      for (int q = 0; q < nq; q++) {
+        const aswNum* wa = ad->prox >= 0 ? Om[q][ad->prox] : zero;
+        const aswNum* wb = Om[q][ad->dist];
+        aswNum rel[3], dx, dgx[3], dw[3];
+        aswu_sub3(rel, wb, wa);
+        entryRate(&ex, gx, wa, wb, rel, &dx, dgx);
+        if (ad->isAsin) {
+          // w = g / sqrt(1 - x^2): dw = dg / sqrt(1 - x^2) + g x dx / (1 - x^2)^(3/2).
+          const aswNum c2 = fmax((1 - x) * (1 + x), 1e-300), ic = 1 / sqrt(c2);
+          for (int c = 0; c < 3; c++) dw[c] = (dgx[c] + gx[c] * x * dx / c2) * ic;
+        } else {
+          // w = (x gy - y gx) / r2: dw = (dx gy + x dgy - dy gx - y dgx - 2 w (x dx + y dy)) / r2.
+          aswNum dy, dgy[3];
+          entryRate(&ey, gy, wa, wb, rel, &dy, dgy);
+          const aswNum ir2 = 1 / (x * x + y * y), dr = 2 * (x * dx + y * dy);
+          for (int c = 0; c < 3; c++) {
+            dw[c] = (dx * gy[c] + x * dgy[c] - dy * gx[c] - y * dgx[c] - dr * w[i][c]) * ir2;
+          }
+        }
+        const aswNum da = d2H[i] * aswu_dot3(w[i], rel);
+        for (int c = 0; c < 3; c++) dS[q][gi][c] += da * w[i][c] + dH[i] * dw[c];
+      }
+    }
+
+    // F_j = axis_j . T_j, T_j = S_group(j) + Q_j, with the grip part of (G^T lam)_j = axis_j .
+    // Q_j, Q_j = (P - org_j) x lam_P + u x tau (tau = lam_3 t1 + lam_4 t2). Rates: d axis_j =
+    // Om x axis_j for the body the axis is fixed in, dQ_j = (V_hand(P) - V(org_j)) x lam_P +
+    // (Om_hand x u) x tau.
+    static const int group[ASW_NDOF] = {0, 0, 0, 1, 2, 3, 3};
+    static const int axisBody[ASW_NDOF] = {-1, -1, -1, ASW_HUMERUS, ASW_ULNA, ASW_RADIUS,
+                                           ASW_HAND};
+    static const int orgBody[ASW_NDOF] = {-1, -1, -1, ASW_HUMERUS, ASW_HUMERUS, ASW_RADIUS,
+                                          ASW_RADIUS};  // the shoulder axes pass through O = 0
+    aswNum S[4][3], u[3], tau[3], uxt[3], T[ASW_NDOF][3];
+    for (int c = 0; c < 3; c++) {
+      S[0][c] = dH[0] * w[0][c] + dH[1] * w[1][c] + dH[2] * w[2][c];
+      S[2][c] = dH[4] * w[4][c] + dH[5] * w[5][c] + dH[6] * w[6][c];
+      S[1][c] = dH[3] * w[3][c] + S[2][c];
+      S[3][c] = dH[7] * w[7][c] + dH[8] * w[8][c];
+      tau[c] = lam[3] * grip->tangent[c] + lam[4] * grip->t2[c];
+    }
+    const aswNum lp[3] = {lam[0], lam[1], lam[2]};
+    aswu_mulMatVec3(u, bd->R[ASW_HAND], grip->hand_axis);
+    aswu_cross3(uxt, u, tau);
+    for (int j = 0; j < ASW_NDOF; j++) {
+      aswNum d[3], Q[3];
+      aswu_sub3(d, k->pP, k->org[j]);
+      aswu_cross3(Q, d, lp);
+      for (int c = 0; c < 3; c++) T[j][c] = S[group[j]][c] + Q[c] + uxt[c];
+    }
+    for (int q = 0; q < nq; q++) {
+      aswNum vP[3], du[3], duxt[3];
+      for (int c = 0; c < 3; c++) dS[q][1][c] += dS[q][2][c];  // the elbow group holds the forearm's
+      aswu_cross3(vP, Om[q][ASW_HAND], k->pP);
+      aswu_add3(vP, vP, Mb[q][ASW_HAND]);
+      aswu_cross3(du, Om[q][ASW_HAND], u);
+      aswu_cross3(duxt, du, tau);
+      for (int j = 0; j < ASW_NDOF; j++) {
+        aswNum d[3], dQ[3], dax[3];
+        aswu_copy3(d, vP);
+        if (orgBody[j] >= 0) {
+          aswNum vo[3];
+          aswu_cross3(vo, Om[q][orgBody[j]], k->org[j]);
+          aswu_add3(vo, vo, Mb[q][orgBody[j]]);
+          aswu_sub3(d, d, vo);
+        }
+        aswu_cross3(dQ, d, lp);
+        aswNum r = 0;
+        for (int c = 0; c < 3; c++) r += k->axis[j][c] * (dS[q][group[j]][c] + dQ[c] + duxt[c]);
+        if (axisBody[j] >= 0) {
+          aswu_cross3(dax, Om[q][axisBody[j]], k->axis[j]);
+          r += aswu_dot3(dax, T[j]);
+        }
+        Kz[q0 + q][j] = r;
+      }
+    }
+  }
+}
+
 aswNum asw_ergonomic(const aswModel* m, const aswNum alpha[ASW_NANGLE], aswNum* dH) {
   aswNum H = 0;
   for (int i = 0; i < ASW_NANGLE; i++) {

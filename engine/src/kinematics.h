@@ -43,6 +43,13 @@ void aswk_angles(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE], a
 aswNum aswk_ergonomicGrad(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE],
                           aswNum grad[ASW_NDOF]);
 
+// Rates K z = d/ds F(x (+) s z) of F = dH/dx + G^T lam (the gradient of the Lagrangian, lam and
+// the grip target fixed) along nd joint-coordinate directions z, in closed form: the second
+// derivatives that differencing aswk_ergonomicGrad and aswk_grip would approximate.
+void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip,
+                         const aswNum lam[ASW_NGRIP], const aswNum z[][ASW_NDOF], int nd,
+                         aswNum Kz[][ASW_NDOF]);
+
 // Angle derivatives with respect to the global rotation increments of each body:
 // dphi[i][body][3] (9 x 4 x 3). Shared by the body- and joint-coordinate versions.
 void aswk_angleRotGrad(const aswBodies* b, aswNum alpha[ASW_NANGLE],

@@ -706,10 +706,10 @@ aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
 //   second order: G x'' = -g'',   K x'' + G^T lam'' = -Psi''
 // with g'' and Psi'' the second derivatives of g and F along the line x* (+) s x', theta + s
 // (lam + s lam' in F). The null-space parts need only Z^T K, and since K is symmetric
-// Z^T K p = (K Z)^T p for any p: two differences of the analytic gradient along Z give all
-// of it. The second derivatives along the line come from one evaluation on either side.
-// Four evaluations in all, against the four extra tightly converged posture solves of
-// five-point stencils on the solution path.
+// Z^T K p = (K Z)^T p for any p: the rates of F along the two columns of Z give all of it,
+// in closed form (aswk_lagrangianRate). The second derivatives along the line come from one
+// evaluation on either side: two evaluations in all, against the four extra tightly converged
+// posture solves of five-point stencils on the solution path.
 
 // Derivatives of g and G with respect to theta at a fixed posture, from the rate of the grip
 // target (the kinematics do not move): rows 0-2 are P - point, rows 3-4 are linear in the
@@ -753,20 +753,13 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   aswn_multipliers(&ns, e0->grad, lam);
   lagGrad(e0, lam, F0);
 
-  // K Z by forward differences of F along Z (step hz: truncation ~hz, rounding ~1e-16 / hz).
-  const aswNum hz = 3e-8;
-  aswNum KZ[2][ASW_NDOF], B[4];
-  Eval ep;
+  // K Z in closed form (aswk_lagrangianRate: the rates of F along the two null-space
+  // directions, exact up to rounding).
+  aswNum KZ[2][ASW_NDOF], B[4], zc[2][ASW_NDOF];
   for (int j = 0; j < 2; j++) {
-    aswPose pj = *p;
-    aswNum dz[ASW_NDOF], gl[ASW_NDOF];
-    for (int i = 0; i < ASW_NDOF; i++) dz[i] = hz * ASWN_Z(&ns, i, j);
-    aswk_step(&pj, dz);
-    evaluate(m, tg, &pj, &ep, 1);
-    (*evals)++;
-    lagGrad(&ep, lam, gl);
-    for (int i = 0; i < ASW_NDOF; i++) KZ[j][i] = (gl[i] - F0[i]) / hz;
+    for (int i = 0; i < ASW_NDOF; i++) zc[j][i] = ASWN_Z(&ns, i, j);
   }
+  aswk_lagrangianRate(m, &e0->k, tg, lam, (const aswNum(*)[ASW_NDOF])zc, 2, KZ);
   for (int r = 0; r < 2; r++) {
     for (int j = 0; j < 2; j++) {
       aswNum s = 0;

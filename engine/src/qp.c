@@ -762,15 +762,16 @@ static void lpSolveBT(const lpWork* w, aswNum* v) {
 
 // Values of the basic variables: B x_B = b - N x_N.
 static void lpPrimal(lpWork* w) {
-  aswNum v[LP_MAXM];
+  aswNum v[LP_MAXM], xn[LP_MAXV];
   const int m = w->m, n = w->n;
-  for (int i = 0; i < m; i++)
-    v[i] = w->b[i];
-  for (int j = 0; j < n; j++) {
-    const aswNum xj = w->x[j];
-    if (w->stat[j] == LP_BASIC || xj == 0) continue;
-    for (int i = 0; i < m; i++)
-      v[i] -= w->A[i * n + j] * xj;
+  // Row by row over the nonbasic values (0 for the basic columns): contiguous loops.
+  for (int j = 0; j < n; j++)
+    xn[j] = w->stat[j] == LP_BASIC ? 0.0 : w->x[j];
+  for (int i = 0; i < m; i++) {
+    aswNum s = w->b[i];
+    for (int j = 0; j < n; j++)
+      s -= w->A[i * n + j] * xn[j];
+    v[i] = s;
   }
   for (int i = 0; i < m; i++) {
     const int j = n + i;  // artificial column i: sgn[i] e_i
@@ -788,6 +789,23 @@ static aswNum lpReducedCost(const lpWork* w, int j) {
   for (int i = 0; i < w->m; i++)
     dj -= w->y[i] * w->A[i * w->n + j];
   return dj;
+}
+
+// All reduced costs, 0 for the basic and the fixed columns; the structural ones row by row.
+static void lpReducedCosts(const lpWork* w, aswNum* d) {
+  const int m = w->m, n = w->n;
+  for (int j = 0; j < n; j++)
+    d[j] = w->cost[j];
+  for (int i = 0; i < m; i++) {
+    const aswNum yi = w->y[i];
+    for (int j = 0; j < n; j++)
+      d[j] -= yi * w->A[i * n + j];
+  }
+  for (int i = 0; i < m; i++)
+    d[n + i] = w->cost[n + i] - w->y[i] * w->sgn[i];
+  for (int j = 0; j < w->nv; j++) {
+    if (w->stat[j] == LP_BASIC || !(w->up[j] > w->lo[j])) d[j] = 0;
+  }
 }
 
 // Step at which basic row i reaches a bound when the entering column moves by +1 and the basic
@@ -861,8 +879,7 @@ static aswSolveStatus lpIterate(lpWork* w, int* iters, int maxiter, int phase1, 
       for (int r = 0; r < w->m; r++)
         w->y[r] = w->cost[w->head[r]];
       lpSolveBT(w, w->y);
-      for (int j = 0; j < w->nv; j++)
-        d[j] = (w->stat[j] == LP_BASIC || !(w->up[j] > w->lo[j])) ? 0 : lpReducedCost(w, j);
+      lpReducedCosts(w, d);
     }
     if (phase1) {
       aswNum art = 0;
@@ -1006,21 +1023,30 @@ static int lpWarmStart(lpWork* w, const aswLpBasis* bs, const aswNum* cost) {
   return 1;
 }
 
-// The solve behind aswu_lpSolveWarm, for arguments already checked (lpCheck, x non-NULL, opt
-// non-NULL). info->infeasibility is computed only when full is set.
-static void lpSolveCore(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpBasis* basis,
-                        const aswNum* cost, const aswNum* A, const aswNum* b, const aswNum* l,
-                        const aswNum* u, int m, int n, const aswLpOption* opt, int full) {
-  lpWork w;
-  w.m = m, w.n = n, w.nv = n + m, w.A = A, w.b = b;
-  // Tolerance scales (docs/solvers.md, "Tolerances").
+// Tolerance scales (docs/solvers.md, "Tolerances"): *scale_p for the primal tolerance
+// (max(1, |b|_inf, |A|_inf |x|_inf over the bounds)), *scale_d for the dual one.
+static void lpScales(const aswNum* cost, const aswNum* A, const aswNum* b, const aswNum* l,
+                     const aswNum* u, int m, int n, aswNum* scale_p, aswNum* scale_d) {
   aswNum amax = normInf(A, m * n), xmax = 1;
   for (int j = 0; j < n; j++) {
     xmax = maxd(xmax, fabs(l[j]));
     if (isfinite(u[j])) xmax = maxd(xmax, fabs(u[j]));
   }
-  w.tol_p = opt->feas_tol * maxd(1.0, maxd(normInf(b, m), amax * xmax));
-  w.tol_d = opt->opt_tol * maxd(1.0, normInf(cost, n));
+  *scale_p = maxd(1.0, maxd(normInf(b, m), amax * xmax));
+  *scale_d = maxd(1.0, normInf(cost, n));
+}
+
+// The solve behind aswu_lpSolveWarm, for arguments already checked (lpCheck, x non-NULL, opt
+// non-NULL) and the tolerance scales of lpScales. info->infeasibility is computed only when
+// full is set.
+static void lpSolveCore(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpBasis* basis,
+                        const aswNum* cost, const aswNum* A, const aswNum* b, const aswNum* l,
+                        const aswNum* u, int m, int n, const aswLpOption* opt, aswNum scale_p,
+                        aswNum scale_d, int full) {
+  lpWork w;
+  w.m = m, w.n = n, w.nv = n + m, w.A = A, w.b = b;
+  w.tol_p = opt->feas_tol * scale_p;
+  w.tol_d = opt->opt_tol * scale_d;
   w.pivot_tol = opt->pivot_tol;
   w.bland_after = opt->bland_after;
 
@@ -1111,7 +1137,9 @@ aswStatus aswu_lpSolveWarm(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, asw
     aswu_lpDefaultOption(&defopt);
     opt = &defopt;
   }
-  lpSolveCore(x, y, d, info, basis, cost, A, b, l, u, m, n, opt, 1);
+  aswNum sp, sd;
+  lpScales(cost, A, b, l, u, m, n, &sp, &sd);
+  lpSolveCore(x, y, d, info, basis, cost, A, b, l, u, m, n, opt, sp, sd, 1);
   return ASW_OK;
 }
 
@@ -1174,8 +1202,10 @@ aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, aswLpBasis* ba
     cost[i] = 0, l[i] = 0, u[i] = 1;
   cost[n] = -1, l[n] = 0, u[n] = HUGE_VAL;
   aswLpInfo li;
-  // W and b are checked and the scaled copy is finite: the LP needs no further checks.
-  lpSolveCore(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp, 0);
+  // W and b are checked and the scaled copy is finite: the LP needs no further checks. Its
+  // tolerance scales are 1: entries and bounds within [-1, 1] but t's infinite bound, b = 0,
+  // costs 0 and -1.
+  lpSolveCore(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp, 1, 1, 0);
   info->lp_iterations = li.iterations;
   if (li.status != ASW_SOLVE_OPTIMAL) {
     // The LP is feasible (u = 0, t = 0) and bounded (b != 0): anything else is trouble.
@@ -1248,7 +1278,9 @@ aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis*
   cost[n] = -1, l[n] = 0, u[n] = HUGE_VAL;
   if (!T_nonneg) cost[n + 1] = 1, l[n + 1] = 0, u[n + 1] = HUGE_VAL;
   aswLpInfo li;
-  lpSolveCore(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp, 0);
+  // Tolerance scales 1 as in aswu_demand: every row, its T columns and b are scaled to at most
+  // 1; costs 0, -1 and 1.
+  lpSolveCore(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp, 1, 1, 0);
   *T = 0;
   memset(a, 0, sizeof(aswNum) * (size_t)n);
   if (li.status == ASW_SOLVE_OPTIMAL) {

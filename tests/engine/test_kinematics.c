@@ -582,6 +582,64 @@ Test(kinematics, fused_ergonomic_gradient) {
   fdAssert(&sf, "dH/dx (aswk_ergonomicGrad, 7)", 1e-3);
 }
 
+// F = dH/dx + G^T lam at a pose (the gradient of the Lagrangian the posture solver zeroes).
+static void lagrangianGrad(const aswModel* m, const aswPose* p, const aswGrip* g,
+                           const double lam[ASW_NGRIP], double F[ASW_NDOF]) {
+  aswKin k;
+  double alpha[ASW_NANGLE], gr[ASW_NGRIP], G[ASW_NGRIP * ASW_NDOF];
+  aswk_forward(m, p, &k);
+  aswk_ergonomicGrad(m, &k, alpha, F);
+  aswk_grip(&k, g, gr, G);
+  for (int j = 0; j < ASW_NDOF; j++) {
+    for (int i = 0; i < ASW_NGRIP; i++)
+      F[j] += G[i * ASW_NDOF + j] * lam[i];
+  }
+}
+
+// The closed-form rates K z of the Lagrangian's gradient (aswk_lagrangianRate) against
+// fourth-order central differences of F(x (+) h z), for random poses, multipliers, grip targets
+// and directions (the 7 unit ones and a random one).
+Test(kinematics, lagrangian_rate_against_differences) {
+  aswModel m;
+  fixture_paperKinematics(&m);
+  unsigned long long rng = 0x5eed0017u;
+  const double h = 1e-4;
+  FdStat sk;
+  fdInit(&sk);
+  for (int trial = 0; trial < NFD; trial++) {
+    aswPose p;
+    aswKin k;
+    fixture_randomPose(&p, &rng);
+    aswk_forward(&m, &p, &k);
+    aswGrip g;
+    gripAtBodies(&m, &k.b, &g, &rng);
+    double lam[ASW_NGRIP], z[ASW_NDOF + 1][ASW_NDOF], Kz[ASW_NDOF + 1][ASW_NDOF];
+    for (int i = 0; i < ASW_NGRIP; i++)
+      lam[i] = 4 * (fixture_rand(&rng) - 0.5);
+    memset(z, 0, sizeof(z));
+    for (int j = 0; j < ASW_NDOF; j++) {
+      z[j][j] = 1;
+      z[ASW_NDOF][j] = 2 * (fixture_rand(&rng) - 0.5);
+    }
+    aswk_lagrangianRate(&m, &k, &g, lam, (const double(*)[ASW_NDOF])z, ASW_NDOF + 1, Kz);
+    for (int q = 0; q <= ASW_NDOF; q++) {
+      double Fs[4][ASW_NDOF], fd[ASW_NDOF];
+      for (int t = 0; t < 4; t++) {
+        aswPose pt = p;
+        double dx[ASW_NDOF];
+        for (int j = 0; j < ASW_NDOF; j++)
+          dx[j] = (t < 2 ? t - 2 : t - 1) * h * z[q][j];
+        aswk_step(&pt, dx);
+        lagrangianGrad(&m, &pt, &g, lam, Fs[t]);
+      }
+      for (int j = 0; j < ASW_NDOF; j++)
+        fd[j] = (Fs[0][j] - 8 * Fs[1][j] + 8 * Fs[2][j] - Fs[3][j]) / (12 * h);
+      fdCompare(&sk, Kz[q], fd, ASW_NDOF);
+    }
+  }
+  fdAssert(&sk, "K z (aswk_lagrangianRate, 8 directions)", 1e-3);
+}
+
 //------------------------------------------------------------------------------------------------
 // 3. Reference posture and sign conventions
 
