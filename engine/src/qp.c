@@ -225,11 +225,11 @@ static void fillInfo(aswQpInfo* info, aswSolveStatus status, int iters, aswNum r
   }
 }
 
-// H = sum_i wt_i w_i w_i^T (k x k, both triangles), skipping the muscles with wt_i = 0.
+// H = sum_i wt_i w_i w_i^T (k x k, both triangles). The muscles with wt_i = 0 are not skipped:
+// a branch per muscle on the free set costs more than their multiplications.
 static void weightedGram(aswNum* H, const aswNum* W, const aswNum* wt, int n, int k) {
   memset(H, 0, sizeof(aswNum) * (size_t)(k * k));
   for (int i = 0; i < n; i++) {
-    if (!(wt[i] > 0)) continue;
     for (int j = 0; j < k; j++) {
       aswNum wj = wt[i] * W[j * n + i];
       for (int l = 0; l <= j; l++)
@@ -273,9 +273,9 @@ static aswNum stepCap(const aswNum* y, const aswNum* d, aswNum nu0, int k) {
 
 // Conjugate of a^2/2 restricted to [0, c] (S2).
 static aswNum psiQuad(aswNum z, aswNum c) {
-  if (z <= 0) return 0;
-  if (z < c) return 0.5 * z * z;
-  return c * z - 0.5 * c * c;
+  // With zc = clip(z, 0, c): 0 for z <= 0, z^2 / 2 inside, c z - c^2 / 2 above (no branch).
+  const aswNum zc = clip(z, 0, c);
+  return zc * (z - 0.5 * zc);
 }
 
 // Dual function q(y) = b.y - sum psi(z_i) for z = W^T y (S2).
@@ -363,7 +363,7 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
     mulWT(z, W, y, n, k);
     for (int i = 0; i < n; i++) {
       aa[i] = clip(z[i], 0, c);
-      act[i] = (z[i] > 0 && z[i] < c) ? 1.0 : 0.0;  // derivative of clip: the free set
+      act[i] = (aswNum)((z[i] > 0) & (z[i] < c));  // derivative of clip: the free set
     }
     residualWab(r, W, aa, b, n, k);
     res = normInf(r, k);
@@ -765,8 +765,10 @@ static void lpPrimal(lpWork* w) {
   aswNum v[LP_MAXM], xn[LP_MAXV];
   const int m = w->m, n = w->n;
   // Row by row over the nonbasic values (0 for the basic columns): contiguous loops.
-  for (int j = 0; j < n; j++)
-    xn[j] = w->stat[j] == LP_BASIC ? 0.0 : w->x[j];
+  for (int j = 0; j < n; j++) {
+    const aswNum xs[2] = {w->x[j], 0.0};
+    xn[j] = xs[w->stat[j] == LP_BASIC];
+  }
   for (int i = 0; i < m; i++) {
     aswNum s = w->b[i];
     for (int j = 0; j < n; j++)
@@ -803,9 +805,8 @@ static void lpReducedCosts(const lpWork* w, aswNum* d) {
   }
   for (int i = 0; i < m; i++)
     d[n + i] = w->cost[n + i] - w->y[i] * w->sgn[i];
-  for (int j = 0; j < w->nv; j++) {
-    if (w->stat[j] == LP_BASIC || !(w->up[j] > w->lo[j])) d[j] = 0;
-  }
+  for (int j = 0; j < w->nv; j++)
+    d[j] *= (aswNum)(w->stat[j] != LP_BASIC && w->up[j] > w->lo[j]);
 }
 
 // Step at which basic row i reaches a bound when the entering column moves by +1 and the basic
@@ -887,19 +888,19 @@ static aswSolveStatus lpIterate(lpWork* w, int* iters, int maxiter, int phase1, 
         art = maxd(art, fabs(w->x[w->n + i]));
       if (art <= w->tol_p) break;
     }
-    // Pricing: Dantzig's largest |d_j|, or Bland's first eligible column.
+    // Pricing: Dantzig's largest |d_j|, or Bland's first eligible column. A column at its
+    // lower bound is eligible when d_j < -tol_d, one at its upper bound when d_j > tol_d: both
+    // are v_j = (+1 at upper, -1 at lower) d_j > tol_d (d_j = 0 for the basic and the fixed
+    // columns), a test without a data-dependent branch per column.
     int q = -1;
-    aswNum best = 0;
+    aswNum best = w->tol_d;
     for (int j = 0; j < w->nv; j++) {
-      if (w->stat[j] == LP_BASIC || !(w->up[j] > w->lo[j])) continue;
-      int ok = (w->stat[j] == LP_AT_LO && d[j] < -w->tol_d) ||
-               (w->stat[j] == LP_AT_UP && d[j] > w->tol_d);
-      if (!ok) continue;
-      if (bland) {
+      const aswNum v = (aswNum)((w->stat[j] == LP_AT_UP) - (w->stat[j] == LP_AT_LO)) * d[j];
+      if (v > best) {
         q = j;
-        break;
+        if (bland) break;
+        best = v;
       }
-      if (fabs(d[j]) > best) best = fabs(d[j]), q = j;
     }
     if (q < 0) break;
     if (*iters >= maxiter) return ASW_SOLVE_MAXITER;
@@ -992,21 +993,18 @@ aswStatus aswu_lpSolve(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, const a
 static int lpWarmStart(lpWork* w, const aswLpBasis* bs, const aswNum* cost) {
   const int m = w->m, n = w->n;
   if (!bs || !bs->valid || bs->m != m || bs->n != n) return 0;
-  int nbasic = 0;
+  int nbasic = 0, badup = 0;
   for (int j = 0; j < n; j++) {
+    // Basic and lower-bound columns start at lo, upper-bound ones at up (which must be finite).
+    const int st = bs->stat[j], atup = st == LP_AT_UP;
+    const aswNum bnd[2] = {w->lo[j], w->up[j]};
     w->cost[j] = cost[j];
-    w->stat[j] = bs->stat[j];
-    if (bs->stat[j] == LP_BASIC) {
-      nbasic++;
-      w->x[j] = w->lo[j];
-    } else if (bs->stat[j] == LP_AT_UP) {
-      if (!isfinite(w->up[j])) return 0;
-      w->x[j] = w->up[j];
-    } else {
-      w->x[j] = w->lo[j];
-    }
+    w->stat[j] = (signed char)st;
+    nbasic += st == LP_BASIC;
+    badup |= atup & !(w->up[j] < HUGE_VAL);
+    w->x[j] = bnd[atup];
   }
-  if (nbasic != m) return 0;
+  if (nbasic != m || badup) return 0;
   for (int i = 0; i < m; i++) {
     int j = n + i;
     w->sgn[i] = 1, w->lo[j] = w->up[j] = w->x[j] = 0, w->stat[j] = LP_AT_LO, w->cost[j] = 0;
