@@ -37,6 +37,9 @@ struct aswData_ {
                                   // K Z (2 x 7, row r = K Z[:, r]) when haveKZ
   int haveP;              // P is valid for the warm start
   int haveKZ;             // P holds K Z of the last solution (asw_solveFrame's derivatives)
+  aswNum xd[ASW_NDOF], xdd[ASW_NDOF];  // path derivatives dx/dtheta, d2x/dtheta2 at prev (its
+                                       // chart), when haveXd
+  int haveXd;
   // Statistics since the last reset.
   long evals;             // kinematic evaluations
   long frames;

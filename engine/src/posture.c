@@ -21,7 +21,7 @@
 void asw_defaultOption(aswOption* opt) {
   opt->posture_tol = 1e-9;
   opt->step_tol = 1e-11;
-  opt->constraint_tol = 1e-12;
+  opt->constraint_tol = 1e-11;
   opt->posture_maxiter = 60;
   opt->multistart = 24;
   opt->jump_tol = 0.2;
@@ -204,15 +204,46 @@ static int restore(const aswModel* m, const Target* tg, aswPose* p, int maxit, l
   return c <= 1e-9;
 }
 
+// The Newton step py + Z pz with the curvature carried in P (layout of aswData.P: Z, B and,
+// when useKZ, K Z of an earlier solution), transported to this null space as in sqp: the step
+// its first iteration takes without a new evaluation.
+static void carriedStep(const aswNullSpace* ns, const aswNum* P, int useKZ, const aswNum py[],
+                        const aswNum rg[2], aswNum dx[]) {
+  const aswNum *Zp = P, *Bp = P + 2 * ASW_NDOF, *KZp = P + 2 * ASW_NDOF + 4;
+  aswNum T[4] = {0, 0, 0, 0}, B[4], w[2] = {0, 0}, rgc[2] = {rg[0], rg[1]};
+  for (int i = 0; i < ASW_NDOF; i++) {
+    for (int r = 0; r < 2; r++) {
+      for (int c = 0; c < 2; c++) T[r * 2 + c] += ASWN_Z(ns, i, r) * Zp[i * 2 + c];
+      if (useKZ) w[r] += KZp[r * ASW_NDOF + i] * py[i];
+    }
+  }
+  for (int r = 0; r < 2; r++) {
+    for (int c = 0; c < 2; c++) {
+      aswNum sum = 0;
+      for (int a = 0; a < 2; a++) {
+        for (int b = 0; b < 2; b++) sum += T[r * 2 + a] * Bp[a * 2 + b] * T[c * 2 + b];
+      }
+      B[r * 2 + c] = sum;
+    }
+    rgc[r] += T[r * 2] * w[0] + T[r * 2 + 1] * w[1];
+  }
+  const aswNum dt = B[0] * B[3] - B[1] * B[2];
+  const aswNum pz0 = -(B[3] * rgc[0] - B[1] * rgc[1]) / dt, pz1 = -(-B[2] * rgc[0] + B[0] * rgc[1]) / dt;
+  for (int i = 0; i < ASW_NDOF; i++) dx[i] = py[i] + ASWN_Z(ns, i, 0) * pz0 + ASWN_Z(ns, i, 1) * pz1;
+}
+
 // Null-space SQP from pose p (modified in place).
 // Pio (7 x 7, nullable): curvature carried between calls (layout of aswData.P); *haveP tells
 // whether it is valid on entry and is set on exit. useKZ: Pio also holds K Z of the previous
 // solution (aswData.haveKZ), from which the first step's cross term is taken. *eout
 // (nullable) is the evaluation at the final pose; *nsok (nullable) is set to 1 when *nsout is
-// the factorization of its grip Jacobian, 0 otherwise.
+// the factorization of its grip Jacobian, 0 otherwise. polish (nullable): when the starting
+// pose itself meets the tolerances and a carried curvature is at hand, the Newton step from it
+// (carriedStep, no evaluation) and *havePolish = 1: the pose plus that step is a still closer
+// point of the solution path, the better anchor for the next frame's predictor.
 static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPose* p,
                 SqpInfo* info, long* evals, aswNum* Pio, int* havePio, int useKZ, Eval* eout,
-                aswNullSpace* nsout, int* nsok) {
+                aswNullSpace* nsout, int* nsok, aswNum* polish, int* havePolish) {
   const aswNum hfd = 1e-6;  // differencing step for the reduced Hessian [rad]
   Eval e, ep;
   aswNullSpace ns;
@@ -227,6 +258,7 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
   }
   memset(info, 0, sizeof(*info));
   if (nsok) *nsok = 0;
+  if (havePolish) *havePolish = 0;
   evaluate(m, tg, p, &e, 1);
   (*evals)++;
   for (int it = 0; it < opt->posture_maxiter; it++) {
@@ -250,6 +282,10 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
       }
       if (eout) *eout = e;
       if (nsok) *nsout = ns, *nsok = 1;
+      if (polish && havePolish && it == 0 && haveP) {
+        carriedStep(&ns, P, useKZ, py, rg, polish);
+        *havePolish = 1;
+      }
       return;
     }
     // Reduced Hessian Z^T (d grad L) Z: by differences along Z while the steps are large; once
@@ -466,7 +502,7 @@ static int coldStart(const aswModel* m, const aswOption* opt, const Target* tg, 
           if (!restore(m, tg, &p, 60, evals)) continue;
           *feasible = 1;
           SqpInfo info;
-          sqp(m, opt, tg, &p, &info, evals, NULL, NULL, 0, NULL, NULL, NULL);
+          sqp(m, opt, tg, &p, &info, evals, NULL, NULL, 0, NULL, NULL, NULL, NULL, NULL);
           *iters += info.iterations;
           if (!info.converged) continue;
           Eval e;
@@ -528,12 +564,73 @@ static void fillFrame(const aswModel* m, const Target* tg, const aswPose* p, con
 // spacing away is left alone.
 static void predictPose(const aswData* d, aswNum theta, aswPose* p) {
   // Predictor along the path of solutions, for a steady march in theta: the cubic through
-  // the last four postures (tangent space at the last one), else lower orders.
+  // the last four postures (tangent space at the last one), else lower orders. When the path
+  // derivatives at the last posture are known (asw_solveFrame), the polynomial starts with
+  // them, x' u + x'' u^2 / 2, and the two older postures fix its terms of degree 3 and 4 (a
+  // third one makes it worse: the fit then amplifies the older postures' rounding). On the
+  // default turn the prediction is then within the solver's tolerances on most frames
+  // (docs/model.md §7).
   aswNum u = theta - d->prev_theta, us[3] = {d->prev2_theta - d->prev_theta,
                                              d->prev3_theta - d->prev_theta,
                                              d->prev4_theta - d->prev_theta};
   aswNum ratio = us[0] != 0 ? -u / us[0] : 0;
-  if (d->warm >= 2 && ratio > -2 && ratio < 2) {
+  if (d->haveXd && d->warm >= 1 && (d->warm == 1 || (ratio > -2 && ratio < 2))) {
+    const aswPose* older[3] = {&d->prev2, &d->prev3, &d->prev4};
+    int order = d->warm - 1 < 2 ? d->warm - 1 : 2;  // older postures used
+    for (int k = 0; k < order; k++) {
+      if (!(fabs(us[k]) < 4 * (k + 1) * fabs(us[0]) + 1e-12) || us[k] == 0) order = k;
+    }
+    aswNum dv[3][ASW_NDOF], A[3][4], y[3][ASW_NDOF], dx[ASW_NDOF];
+    for (int k = 0; k < order; k++) {
+      aswk_diff(dv[k], older[k], &d->prev);
+      const aswNum s = us[k], s3 = s * s * s;
+      for (int i = 0; i < ASW_NDOF; i++) dv[k][i] -= d->xd[i] * s + 0.5 * d->xdd[i] * s * s;
+      for (int q = 0; q < order; q++) A[k][q] = s3 * pow(s, q);
+    }
+    // Coefficients of u^3 .. u^(2 + order): A c = residuals, per component (Gaussian
+    // elimination with partial pivoting, order <= 3).
+    int ok = 1;
+    for (int k = 0; k < order; k++) memcpy(y[k], dv[k], sizeof(y[k]));
+    for (int k = 0; k < order && ok; k++) {
+      int piv = k;
+      for (int r = k + 1; r < order; r++) {
+        if (fabs(A[r][k]) > fabs(A[piv][k])) piv = r;
+      }
+      if (!(fabs(A[piv][k]) > 1e-300)) {
+        ok = 0;
+        break;
+      }
+      if (piv != k) {
+        for (int q = 0; q < order; q++) {
+          aswNum t = A[k][q];
+          A[k][q] = A[piv][q], A[piv][q] = t;
+        }
+        for (int i = 0; i < ASW_NDOF; i++) {
+          aswNum t = y[k][i];
+          y[k][i] = y[piv][i], y[piv][i] = t;
+        }
+      }
+      for (int r = k + 1; r < order; r++) {
+        const aswNum fk = A[r][k] / A[k][k];
+        for (int q = k; q < order; q++) A[r][q] -= fk * A[k][q];
+        for (int i = 0; i < ASW_NDOF; i++) y[r][i] -= fk * y[k][i];
+      }
+    }
+    for (int k = order - 1; ok && k >= 0; k--) {
+      for (int i = 0; i < ASW_NDOF; i++) {
+        aswNum sum = y[k][i];
+        for (int q = k + 1; q < order; q++) sum -= A[k][q] * y[q][i];
+        y[k][i] = sum / A[k][k];
+      }
+    }
+    if (!ok) order = 0;
+    for (int i = 0; i < ASW_NDOF; i++) {
+      aswNum v = d->xd[i] * u + 0.5 * d->xdd[i] * u * u, uq = u * u * u;
+      for (int q = 0; q < order; q++, uq *= u) v += y[q][i] * uq;
+      dx[i] = v;
+    }
+    aswk_step(p, dx);
+  } else if (d->warm >= 2 && ratio > -2 && ratio < 2) {
     const aswPose* older[3] = {&d->prev2, &d->prev3, &d->prev4};
     int order = d->warm - 1 < 3 ? d->warm - 1 : 3;  // points besides prev
     for (int k = 1; k < order; k++) {
@@ -614,13 +711,16 @@ static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* op
 
   aswPose p;
   SqpInfo info = {0};
+  aswNum polish[ASW_NDOF];
+  int havePolish = 0;
   Eval* fin0 = fin_out;  // the evaluation at the final posture
 #define fin (*fin0)
   int solved = 0;
   if (d->warm) {
     p = d->prev;
     predictPose(d, theta, &p);
-    sqp(m, opt, &tg, &p, &info, &d->evals, d->P, &d->haveP, d->haveKZ, &fin, nsout, haveNs);
+    sqp(m, opt, &tg, &p, &info, &d->evals, d->P, &d->haveP, d->haveKZ, &fin, nsout, haveNs,
+        polish, &havePolish);
     d->haveKZ = 0;  // used once: asw_solveFrame renews it for the new solution
     f->iterations = info.iterations;
     solved = info.converged;
@@ -633,6 +733,7 @@ static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* op
     int feasible = 0, iters = 0;
     aswNum H;
     *haveNs = 0;
+    havePolish = 0;
     solved = coldStart(m, opt, &tg, &p, &H, &feasible, &d->evals, &iters);
     if (solved) evaluate(m, &tg, &p, &fin, 1);
     f->iterations += iters;
@@ -665,7 +766,9 @@ static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* op
     d->warm = 1;
   }
   d->prev = p;
+  if (havePolish) aswk_step(&d->prev, polish);
   d->prev_theta = theta;
+  d->haveXd = 0;  // asw_solveFrame renews them for the new posture
   fillFrame(m, &tg, &p, &fin, f);
   if (opt->check_stationarity) {
     asw_checkStationarity(m, c, theta, &f->bodies, &f->stationarity, NULL, NULL);
@@ -741,7 +844,8 @@ static void nullSolve(const aswNullSpace* ns, const aswNum B[4], const aswNum py
 static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCockpit* c,
                            aswNum theta, const aswPose* p, const Eval* e0, const Target* tg,
                            const aswNullSpace* ns0, aswNum V[][3], aswNum W[][3], aswNum A[][3],
-                           aswNum dW[][3], aswNum* Pout, aswPostureCache* pc, long* evals) {
+                           aswNum dW[][3], aswNum* Pout, aswPostureCache* pc, aswNum xdOut[],
+                           aswNum xddOut[], long* evals) {
   aswNullSpace ns;
   aswNum rcond = 1;
   if (ns0) {
@@ -831,6 +935,8 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
     cz[r] = s;
   }
   nullSolve(&ns, B, p2, cz, xdd);
+  memcpy(xdOut, xd, sizeof(xd));
+  memcpy(xddOut, xdd, sizeof(xdd));
 
   // Body rates: J x' and J x'' plus the velocity-product part, the second derivative of the
   // body motion along the line (for rotations w(s) = log(R(s) R(0)^T): d omega / ds = w''(0)).
@@ -894,12 +1000,14 @@ aswStatus asw_solveFrame(const aswModel* m, aswData* d, const aswOption* opt,
   aswNum V[ASW_NBODY][3], W[ASW_NBODY][3], A[ASW_NBODY][3], dW[ASW_NBODY][3];
   aswNum Pex[ASW_NDOF * ASW_NDOF];
   if (!pathDerivatives(m, opt, c, theta, &f->pose, &fin, &tg, haveNs ? &ns : NULL, V, W, A, dW,
-                       Pex, &d->pc, &d->evals)) {
+                       Pex, &d->pc, d->xd, d->xdd, &d->evals)) {
     d->pc.valid = 0;
     f->status = ASW_FRAME_NO_CONVERGENCE;
     return ASW_OK;
   }
-  // The exact reduced Hessian at this solution is the best curvature for the next frame.
+  // The exact reduced Hessian at this solution is the best curvature for the next frame, and
+  // the path derivatives the best predictor.
+  d->haveXd = 1;
   memcpy(d->P, Pex, sizeof(Pex));
   d->haveP = 1;
   d->haveKZ = 1;

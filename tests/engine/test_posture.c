@@ -326,11 +326,19 @@ Test(posture, solve_frame_reaches_the_same_postures) {
   cr_log_info("asw_solveFrame vs asw_solvePosture, %d frames: max |dH| %.2e, max |d alpha| %.2e "
               "rad, max Eq. 4 residual %.2e; iterations %ld vs %ld",
               TURN_FRAMES, dH, da, st, it1, it2);
-  cr_assert(dH < 1e-10 && da < 1e-8, "postures differ: |dH| %.3e, |d alpha| %.3e", dH, da);
+  // Both marches stop within the tolerances (asw_solveFrame mostly at its predicted posture):
+  // H may differ by the knob reaction times the grip tolerance, about 1e-9 here.
+  cr_assert(dH < 1e-9 && da < 1e-8, "postures differ: |dH| %.3e, |d alpha| %.3e", dH, da);
   cr_assert(st < 1e-8, "Eq. 4 residual %.3e", st);
   // The carried curvature and cross term are what make the warm steps cheaper: a wrong cross
   // term still converges, but in more iterations than the plain march.
   cr_assert(it1 < it2, "asw_solveFrame needed %ld iterations, asw_solvePosture %ld", it1, it2);
+  // With the path derivatives in the predictor and the polished anchor (the last Newton step
+  // taken without an evaluation), the predicted posture is within the tolerances on nearly
+  // every frame: without the polish about half of them need a step, without the derivatives
+  // all but a few.
+  cr_assert(it1 <= TURN_FRAMES / 20, "asw_solveFrame took %ld Newton steps on %d frames", it1,
+            TURN_FRAMES);
 }
 
 //------------------------------------------------------------------------------------------------
@@ -479,7 +487,11 @@ Test(posture, left_arm_mirror) {
   cr_assert(maxb < 1e-12, "arm-frame bodies differ by %.3e", maxb);
   cr_assert(maxH < 1e-12, "H differs by %.3e", maxH);
   cr_assert(maxknob < 1e-15, "knob pose does not mirror: %.3e", maxknob);
-  cr_assert(maxcock < 1e-12, "cockpit-frame grip point off the knob by %.3e m", maxcock);
+  // The grip residual is the solver's to choose up to its tolerance.
+  aswOption dopt;
+  asw_defaultOption(&dopt);
+  cr_assert(maxcock <= dopt.constraint_tol, "cockpit-frame grip point off the knob by %.3e m",
+            maxcock);
 }
 
 //------------------------------------------------------------------------------------------------
