@@ -269,11 +269,12 @@ static void poseFromAngles(aswPose* p, double omega[3], const double u[NJOINT], 
 }
 
 // Moment arm about the swept anatomical angle from the joint-coordinate arms (7).
+// (0 - r instead of -r: a zero arm prints as 0, not -0.)
 static double sweptArm(const double arm[ASW_NDOF], int joint, const double omega[3]) {
   switch (joint) {
-    case J_ELBOW: return -arm[3];
-    case J_PRON: return -arm[4];
-    case J_WFLEX: return -arm[5];
+    case J_ELBOW: return 0.0 - arm[3];
+    case J_PRON: return 0.0 - arm[4];
+    case J_WFLEX: return 0.0 - arm[5];
     case J_WDEV: return arm[6];
     default: return arm[0] * omega[0] + arm[1] * omega[1] + arm[2] * omega[2];
   }
