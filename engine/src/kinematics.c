@@ -105,7 +105,17 @@ void aswk_step(aswPose* p, const aswNum dx[ASW_NDOF]) {
   aswNum E[9], R[9];
   aswu_expRot(E, dx);
   aswu_mulMat3(R, E, p->Rh);
-  aswu_orthonormalize(R);
+  // Re-orthonormalize only when R^T R has drifted measurably from the identity (the product of
+  // two rotations is one to rounding; the test is eighteen multiplications, the Gram-Schmidt
+  // two square roots and two divisions).
+  aswNum drift = 0;
+  for (int a = 0; a < 3; a++) {
+    for (int b = a; b < 3; b++) {
+      const aswNum g = R[a] * R[b] + R[3 + a] * R[3 + b] + R[6 + a] * R[6 + b] - (a == b);
+      drift += fabs(g);
+    }
+  }
+  if (!(drift < 8e-15)) aswu_orthonormalize(R);
   memcpy(p->Rh, R, sizeof(R));
   p->elbow += dx[3];
   p->pronation += dx[4];

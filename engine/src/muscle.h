@@ -29,8 +29,8 @@ static inline aswNum aswm_f2(aswNum v) {
   // beyond it; it also dips below 0 for v < -3.7. Kept: 1.6 for v >= 1 and max(0, raw)
   // below, continuous and non-decreasing everywhere (docs/model.md).
   if (!(v < 1)) return 1.6;
-  aswNum u = 1 - v, u2 = u * u;
-  aswNum f = 1.6 - 1.6 * exp(-1.1 / (u2 * u2) + 0.1 / u2);
+  aswNum u = 1 - v, r = 1 / (u * u);  // one division for both powers
+  aswNum f = 1.6 - 1.6 * exp((-1.1 * r + 0.1) * r);
   return f > 0 ? f : 0;
 }
 

@@ -15,7 +15,7 @@ void aswn_solveB(const NullSpace* ns, const aswNum b[ASW_NGRIP], aswNum y[ASW_NG
   for (int i = ASW_NGRIP - 1; i >= 0; i--) {
     aswNum s = y[i];
     for (int j = i + 1; j < ASW_NGRIP; j++) s -= ns->W[i][j] * y[j];
-    y[i] = s / ns->W[i][i];
+    y[i] = s * ns->invd[i];
   }
 }
 
@@ -46,8 +46,10 @@ aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
     if (best > umax) umax = best;
     if (best < umin) umin = best;
     if (piv == 0) return 0;
+    const aswNum ip = 1 / piv;
+    ns->invd[k] = ip;
     for (int i = k + 1; i < ASW_NGRIP; i++) {
-      aswNum f = ns->W[i][k] / piv;
+      aswNum f = ns->W[i][k] * ip;
       ns->W[i][k] = f;
       for (int j = k + 1; j < ASW_NDOF; j++) ns->W[i][j] -= f * ns->W[k][j];
     }
@@ -59,7 +61,7 @@ aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
     for (int i = ASW_NGRIP - 1; i >= 0; i--) {
       aswNum s = -ns->W[i][ASW_NGRIP + c];
       for (int j = i + 1; j < ASW_NGRIP; j++) s -= ns->W[i][j] * y[j];
-      y[i] = s / ns->W[i][i];
+      y[i] = s * ns->invd[i];
     }
     for (int i = 0; i < ASW_NDOF; i++) ASWN_Z(ns, i, c) = 0;
     for (int k = 0; k < ASW_NGRIP; k++) ASWN_Z(ns, ns->cols[k], c) = y[k];
@@ -88,7 +90,7 @@ void aswn_multipliers(const NullSpace* ns, const aswNum grad[ASW_NDOF], aswNum l
   for (int i = 0; i < ASW_NGRIP; i++) {
     aswNum s = -grad[ns->cols[i]];
     for (int j = 0; j < i; j++) s -= ASWN_LU(ns, j, i) * w[j];
-    w[i] = s / ASWN_LU(ns, i, i);
+    w[i] = s * ns->invd[i];
   }
   for (int i = ASW_NGRIP - 1; i >= 0; i--) {
     aswNum s = w[i];

@@ -15,6 +15,8 @@ typedef struct aswNullSpace_ {
   aswNum W[ASW_NGRIP][ASW_NDOF];  // L and U factors, rows and columns physically permuted
   int rows[ASW_NGRIP], cols[ASW_NDOF];
   aswNum Z[ASW_NDOF * 2];
+  aswNum invd[ASW_NGRIP];  // 1 / U_ii: the solves multiply (a division's latency is ten times
+                           // a multiplication's, and these solves run several times a frame)
 } aswNullSpace;
 
 #define ASWN_LU(ns, i, j) ((ns)->W[i][j])

@@ -228,6 +228,25 @@ static void fillInfo(aswQpInfo* info, aswSolveStatus status, int iters, aswNum r
 // H = sum_i wt_i w_i w_i^T (k x k, both triangles). The muscles with wt_i = 0 are not skipped:
 // a branch per muscle on the free set costs more than their multiplications.
 static void weightedGram(aswNum* H, const aswNum* W, const aswNum* wt, int n, int k) {
+  if (k == 3) {
+    // The pipeline's case (two null-space rows and the knob torque), with the six sums in
+    // registers: the general loop's bookkeeping costs more than its arithmetic at k = 3.
+    const aswNum *w0 = W, *w1 = W + n, *w2 = W + 2 * n;
+    aswNum h00 = 0, h10 = 0, h11 = 0, h20 = 0, h21 = 0, h22 = 0;
+    for (int i = 0; i < n; i++) {
+      const aswNum a = wt[i] * w0[i], b = wt[i] * w1[i], c = wt[i] * w2[i];
+      h00 += a * w0[i];
+      h10 += b * w0[i];
+      h11 += b * w1[i];
+      h20 += c * w0[i];
+      h21 += c * w1[i];
+      h22 += c * w2[i];
+    }
+    H[0] = h00, H[1] = h10, H[2] = h20;
+    H[3] = h10, H[4] = h11, H[5] = h21;
+    H[6] = h20, H[7] = h21, H[8] = h22;
+    return;
+  }
   memset(H, 0, sizeof(aswNum) * (size_t)(k * k));
   for (int i = 0; i < n; i++) {
     for (int j = 0; j < k; j++) {

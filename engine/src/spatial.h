@@ -144,12 +144,20 @@ static inline void aswu_axisAngle(aswNum R[9], const aswNum u[3], aswNum ang) {
 
 // Rotation exp([w]x) for a rotation vector w.
 static inline void aswu_expRot(aswNum R[9], const aswNum w[3]) {
-  aswNum th = aswu_norm3(w);
-  if (th < 1e-300) {
-    aswu_eye3(R);
+  const aswNum t2 = aswu_dot3(w, w);
+  if (t2 < 1e-8) {
+    // R = I + a [w]x + b [w]x^2 with a = sin t / t, b = (1 - cos t) / t^2 by their series:
+    // below |t| = 1e-4 the next terms (t^6 / 5040, t^6 / 40320) are under 1e-27, and the
+    // small steps of the solvers need neither a square root nor a sine.
+    const aswNum a = 1 - t2 / 6 * (1 - t2 / 20), b = 0.5 - t2 / 24 * (1 - t2 / 30);
+    const aswNum x = w[0], y = w[1], z = w[2];
+    R[0] = 1 - b * (y * y + z * z), R[1] = -a * z + b * x * y, R[2] = a * y + b * x * z;
+    R[3] = a * z + b * x * y, R[4] = 1 - b * (x * x + z * z), R[5] = -a * x + b * y * z;
+    R[6] = -a * y + b * x * z, R[7] = a * x + b * y * z, R[8] = 1 - b * (x * x + y * y);
     return;
   }
-  aswNum u[3] = {w[0] / th, w[1] / th, w[2] / th};
+  aswNum th = sqrt(t2), it = 1 / th;
+  aswNum u[3] = {w[0] * it, w[1] * it, w[2] * it};
   aswu_axisAngle(R, u, th);
 }
 

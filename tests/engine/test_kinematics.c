@@ -12,6 +12,7 @@
 #include "fixtures.h"
 #include "kinematics.h"
 #include "ref_posture.h"
+#include "spatial.h"
 
 static const double DEG = M_PI / 180;
 
@@ -638,6 +639,48 @@ Test(kinematics, lagrangian_rate_against_differences) {
     }
   }
   fdAssert(&sk, "K z (aswk_lagrangianRate, 8 directions)", 1e-3);
+}
+
+// aswu_expRot's series branch (|w| < 1e-4) against the Rodrigues formula in long double, on
+// both sides of the switch; and aswk_step's conditional re-orthonormalization: a million
+// random small steps leave R^T R within 1e-14 of the identity.
+Test(kinematics, exp_rot_series_and_drift) {
+  unsigned long long rng = 0x5eed0018u;
+  double worst = 0;
+  for (int t = 0; t < 20000; t++) {
+    double w[3], R[9];
+    const double mag = pow(10, -12 + 9 * fixture_rand(&rng));  // 1e-12 .. 1e-3
+    for (int c = 0; c < 3; c++) w[c] = mag * (2 * fixture_rand(&rng) - 1);
+    aswu_expRot(R, w);
+    long double th = sqrtl((long double)w[0] * w[0] + (long double)w[1] * w[1] +
+                           (long double)w[2] * w[2]);
+    long double u[3] = {w[0] / th, w[1] / th, w[2] / th}, c = cosl(th), s = sinl(th), v = 1 - c;
+    long double Q[9] = {c + u[0] * u[0] * v,        u[0] * u[1] * v - u[2] * s,
+                        u[0] * u[2] * v + u[1] * s, u[1] * u[0] * v + u[2] * s,
+                        c + u[1] * u[1] * v,        u[1] * u[2] * v - u[0] * s,
+                        u[2] * u[0] * v - u[1] * s, u[2] * u[1] * v + u[0] * s,
+                        c + u[2] * u[2] * v};
+    for (int k = 0; k < 9; k++) worst = fmax(worst, (double)fabsl(R[k] - Q[k]));
+  }
+  aswPose p;
+  fixture_randomPose(&p, &rng);
+  double drift = 0;
+  for (int t = 0; t < 1000000; t++) {
+    double dx[ASW_NDOF] = {0};
+    for (int c = 0; c < 3; c++) dx[c] = 1e-5 * (2 * fixture_rand(&rng) - 1);
+    aswk_step(&p, dx);
+  }
+  for (int a = 0; a < 3; a++) {
+    for (int b = 0; b < 3; b++) {
+      double g = 0;
+      for (int r = 0; r < 3; r++) g += p.Rh[3 * r + a] * p.Rh[3 * r + b];
+      drift = fmax(drift, fabs(g - (a == b)));
+    }
+  }
+  cr_log_info("expRot vs Rodrigues (long double), |w| 1e-12 .. 1e-3: %.2e; R^T R - I after 1e6 "
+              "steps: %.2e", worst, drift);
+  cr_assert(worst < 4e-16, "expRot off by %.3e", worst);
+  cr_assert(drift < 1e-14, "rotation drifted by %.3e", drift);
 }
 
 //------------------------------------------------------------------------------------------------
