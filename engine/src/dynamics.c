@@ -256,16 +256,13 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
     aswu_cross3(t, f->omega[b], P->k.b.pos[b]);
     aswu_sub3(vb[b], f->vel[b], t);
   }
-  aswNum tpas[ASW_NDOF] = {0};
+  // Three passes over the muscles rather than one: each pass's iterations are short and
+  // independent, so the square roots, divisions and exponentials of different muscles overlap
+  // (in one long pass each muscle's chain of them ran alone).
+  // 1. Paths, lengths and lengthening velocities.
   for (int i = 0; i < n; i++) {
     aswMusPath* mp = &P->paths[i];
-    aswNum* arm = P->arm[i];
     aswm_path(m, &P->k.b, i, mp);
-    aswm_arms(m, &P->k, (const aswNum(*)[3])mu, i, mp, arm);
-    int j0;
-    const int nj = aswm_armRange(m, i, &j0);
-    P->j0[i] = (unsigned char)j0;
-    P->nj[i] = (unsigned char)nj;
     aswNum v[2][3] = {{0, 0, 0}, {0, 0, 0}};
     for (int end = 0; end < 2; end++) {
       const int b = m->mus[i].body[end];
@@ -277,10 +274,23 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
     aswu_sub3(dv, v[1], v[0]);
     P->length[i] = mp->l;
     P->vel[i] = aswu_dot3(mp->e, dv);
-    const aswNum x = mp->l / m->mus[i].l0, vn = P->vel[i] / m->vel_scale;
-    const aswNum fa = m->mus[i].F0 * aswm_f1(x) * aswm_f2(vn), fp = m->mus[i].F0 * aswm_f3(x);
-    P->Fact[i] = fa;
-    P->Fpas[i] = fp;
+  }
+  // 2. Forces: the curves of Eq. 7.
+  for (int i = 0; i < n; i++) {
+    const aswNum x = P->length[i] / m->mus[i].l0, vn = P->vel[i] / m->vel_scale;
+    P->Fact[i] = m->mus[i].F0 * aswm_f1(x) * aswm_f2(vn);
+    P->Fpas[i] = m->mus[i].F0 * aswm_f3(x);
+  }
+  // 3. Moment arms, the rows of W and the passive generalized forces.
+  aswNum tpas[ASW_NDOF] = {0};
+  for (int i = 0; i < n; i++) {
+    aswNum* arm = P->arm[i];
+    aswm_arms(m, &P->k, (const aswNum(*)[3])mu, i, &P->paths[i], arm);
+    int j0;
+    const int nj = aswm_armRange(m, i, &j0);
+    P->j0[i] = (unsigned char)j0;
+    P->nj[i] = (unsigned char)nj;
+    const aswNum fa = P->Fact[i], fp = P->Fpas[i];
     aswNum w0 = 0, w1 = 0, w2 = 0;
     for (int j = j0; j < j0 + nj; j++) {
       w0 += ASWN_Z(ns, j, 0) * arm[j];

@@ -169,7 +169,8 @@ static inline void aswu_logRot(aswNum w[3], const aswNum R[9]) {
   if (c > 1) c = 1;
   if (c < -1) c = -1;
   aswNum v[3] = {R[7] - R[5], R[2] - R[6], R[3] - R[1]};
-  aswNum th = aswf_atan2(0.5 * aswu_norm3(v), c);
+  const aswNum sn = 0.5 * aswu_norm3(v);  // sin th
+  aswNum th = aswf_atan2(sn, c);
   if (th < 1e-6) {
     // sin(th)/th ~ 1 - th^2/6
     aswu_scl3(w, v, 0.5 * (1 + th * th / 6));
@@ -189,7 +190,7 @@ static inline void aswu_logRot(aswNum w[3], const aswNum R[9]) {
     aswu_scl3(w, u, th);
     return;
   }
-  aswu_scl3(w, v, th / (2 * sin(th)));
+  aswu_scl3(w, v, th / (2 * sn));
 }
 
 // Re-orthonormalize a rotation (Gram-Schmidt on the columns).
