@@ -275,13 +275,14 @@ void aswk_angles(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE], a
 }
 
 aswNum aswk_ergonomicGrad(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE],
-                          aswNum grad[ASW_NDOF]) {
+                          aswNum grad[ASW_NDOF], aswNum (*wout)[3]) {
   // dH/dx_j = sum_i dH/dalpha_i (w_i . axis_j) = axis_j . (sum_i dH/dalpha_i w_i) over the
   // angles coordinate j changes (the rule of aswk_angles: it moves the distal body of the
   // angle but not the proximal one): the shoulder coordinates alpha_1..3, the elbow
   // alpha_4..7, pronation alpha_5..7, the two wrist coordinates alpha_8, alpha_9. Four sums of
   // 3-vectors instead of the 9 x 7 matrix.
-  aswNum w[ASW_NANGLE][3], dH[ASW_NANGLE];
+  aswNum wloc[ASW_NANGLE][3], dH[ASW_NANGLE];
+  aswNum(*w)[3] = wout ? wout : wloc;
   angleW(&k->b, alpha, w);
   aswNum H = asw_ergonomic(m, alpha, dH);
   aswNum sh[3], el[3], fa[3], wr[3];
@@ -371,11 +372,17 @@ static void bodyRates(const aswKin* k, const aswNum mu[ASW_NDOF][3], const aswNu
 #define ASWK_MAXDIR 8
 
 void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip,
-                         const aswNum lam[ASW_NGRIP], const aswNum z[][ASW_NDOF], int nd,
-                         aswNum Kz[][ASW_NDOF]) {
+                         const aswNum lam[ASW_NGRIP], const aswNum* alpha0,
+                         const aswNum (*w0)[3],
+                         const aswNum z[][ASW_NDOF], int nd, aswNum Kz[][ASW_NDOF]) {
   const aswBodies* bd = &k->b;
   aswNum alpha[ASW_NANGLE], w[ASW_NANGLE][3], dH[ASW_NANGLE], d2H[ASW_NANGLE];
-  angleW(bd, alpha, w);
+  if (alpha0 && w0) {
+    memcpy(alpha, alpha0, sizeof(alpha));
+    memcpy(w, w0, sizeof(w));
+  } else {
+    angleW(bd, alpha, w);
+  }
   asw_ergonomic(m, alpha, dH);
   for (int i = 0; i < ASW_NANGLE; i++) {
     // Eq. 1: H_i = w (a - aM)^4 / da^4, so H_i'' = 12 w (a - aM)^2 / da^4.

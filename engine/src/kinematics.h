@@ -39,15 +39,19 @@ void aswk_diff(aswNum dx[ASW_NDOF], const aswPose* b, const aswPose* a);
 // NULL to skip).
 void aswk_angles(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE], aswNum* dalpha);
 
-// Angles, the ergonomic index H (returned) and its gradient dH/dx (7) in one pass.
+// Angles, the ergonomic index H (returned) and its gradient dH/dx (7) in one pass; wout
+// (nullable, 9 x 3): the angles' gradients with respect to their distal bodies' rotations.
 aswNum aswk_ergonomicGrad(const aswModel* m, const aswKin* k, aswNum alpha[ASW_NANGLE],
-                          aswNum grad[ASW_NDOF]);
+                          aswNum grad[ASW_NDOF], aswNum (*wout)[3]);
 
 // Rates K z = d/ds F(x (+) s z) of F = dH/dx + G^T lam (the gradient of the Lagrangian, lam and
 // the grip target fixed) along nd joint-coordinate directions z, in closed form: the second
 // derivatives that differencing aswk_ergonomicGrad and aswk_grip would approximate.
+// alpha0, w0 (nullable, both or neither): the angles and the gradients aswk_ergonomicGrad
+// returned at k, which saves computing them again.
 void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip,
-                         const aswNum lam[ASW_NGRIP], const aswNum z[][ASW_NDOF], int nd,
+                         const aswNum lam[ASW_NGRIP], const aswNum* alpha0,
+                         const aswNum (*w0)[3], const aswNum z[][ASW_NDOF], int nd,
                          aswNum Kz[][ASW_NDOF]);
 
 // Angle derivatives with respect to the global rotation increments of each body:

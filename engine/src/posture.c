@@ -57,6 +57,7 @@ typedef struct {
   aswNum alpha[ASW_NANGLE];
   aswNum H;
   aswNum grad[ASW_NDOF];            // dH/dx
+  aswNum w[ASW_NANGLE][3];          // d alpha_i / d phi of the angle's distal body
   aswNum g[ASW_NGRIP];
   aswNum G[ASW_NGRIP * ASW_NDOF];
 } Eval;
@@ -64,7 +65,7 @@ typedef struct {
 static void evaluate(const aswModel* m, const Target* tg, const aswPose* p, Eval* e, int derivs) {
   aswk_forward(m, p, &e->k);
   if (derivs) {
-    e->H = aswk_ergonomicGrad(m, &e->k, e->alpha, e->grad);
+    e->H = aswk_ergonomicGrad(m, &e->k, e->alpha, e->grad, e->w);
   } else {
     aswk_angles(m, &e->k, e->alpha, NULL);
     e->H = asw_ergonomic(m, e->alpha, NULL);
@@ -863,7 +864,8 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   for (int j = 0; j < 2; j++) {
     for (int i = 0; i < ASW_NDOF; i++) zc[j][i] = ASWN_Z(&ns, i, j);
   }
-  aswk_lagrangianRate(m, &e0->k, tg, lam, (const aswNum(*)[ASW_NDOF])zc, 2, KZ);
+  aswk_lagrangianRate(m, &e0->k, tg, lam, e0->alpha, (const aswNum(*)[3])e0->w,
+                      (const aswNum(*)[ASW_NDOF])zc, 2, KZ);
   for (int r = 0; r < 2; r++) {
     for (int j = 0; j < 2; j++) {
       aswNum s = 0;

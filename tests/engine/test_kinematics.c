@@ -551,7 +551,7 @@ Test(kinematics, fused_ergonomic_gradient) {
     aswk_forward(&m, &p, &k);
     double alpha[ASW_NANGLE], a2[ASW_NANGLE], da[ASW_NANGLE * ASW_NDOF], dH[ASW_NANGLE];
     double grad[ASW_NDOF], ref[ASW_NDOF], fd[ASW_NDOF];
-    double H = aswk_ergonomicGrad(&m, &k, alpha, grad);
+    double H = aswk_ergonomicGrad(&m, &k, alpha, grad, NULL);
     aswk_angles(&m, &k, a2, da);
     double H2 = asw_ergonomic(&m, a2, dH);
     cr_assert_eq(H, H2, "H %.17g vs %.17g", H, H2);
@@ -589,7 +589,7 @@ static void lagrangianGrad(const aswModel* m, const aswPose* p, const aswGrip* g
   aswKin k;
   double alpha[ASW_NANGLE], gr[ASW_NGRIP], G[ASW_NGRIP * ASW_NDOF];
   aswk_forward(m, p, &k);
-  aswk_ergonomicGrad(m, &k, alpha, F);
+  aswk_ergonomicGrad(m, &k, alpha, F, NULL);
   aswk_grip(&k, g, gr, G);
   for (int j = 0; j < ASW_NDOF; j++) {
     for (int i = 0; i < ASW_NGRIP; i++)
@@ -622,7 +622,14 @@ Test(kinematics, lagrangian_rate_against_differences) {
       z[j][j] = 1;
       z[ASW_NDOF][j] = 2 * (fixture_rand(&rng) - 0.5);
     }
-    aswk_lagrangianRate(&m, &k, &g, lam, (const double(*)[ASW_NDOF])z, ASW_NDOF + 1, Kz);
+    aswk_lagrangianRate(&m, &k, &g, lam, NULL, NULL, (const double(*)[ASW_NDOF])z, ASW_NDOF + 1,
+                        Kz);
+    // With the angles and gradients handed over from aswk_ergonomicGrad: the same rates.
+    double Kz2[ASW_NDOF + 1][ASW_NDOF], al[ASW_NANGLE], gr[ASW_NDOF], wv[ASW_NANGLE][3];
+    aswk_ergonomicGrad(&m, &k, al, gr, wv);
+    aswk_lagrangianRate(&m, &k, &g, lam, al, (const double(*)[3])wv,
+                        (const double(*)[ASW_NDOF])z, ASW_NDOF + 1, Kz2);
+    cr_assert(memcmp(Kz, Kz2, sizeof(Kz)) == 0, "rates differ with precomputed angles");
     for (int q = 0; q <= ASW_NDOF; q++) {
       double Fs[4][ASW_NDOF], fd[ASW_NDOF];
       for (int t = 0; t < 4; t++) {
