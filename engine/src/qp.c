@@ -692,6 +692,7 @@ typedef struct lpWork_ {
   signed char stat[LP_MAXV];       // LP_BASIC, LP_AT_LO or LP_AT_UP
   int head[LP_MAXM];               // basic column of each row
   aswNum LU[LP_MAXM * LP_MAXM];    // P B = L U of the basis matrix (unit L below the diagonal)
+  aswNum invd[LP_MAXM];            // 1 / U_ii (the solves multiply)
   int perm[LP_MAXM];               // row i of P B is row perm[i] of B
   aswNum y[LP_MAXM];               // duals of the current basis: B^T y = cost_B
   aswNum tol_p, tol_d, pivot_tol;  // absolute tolerances (scaled once in aswu_lpSolve)
@@ -731,8 +732,10 @@ static int lpFactor(lpWork* w) {
       int tp = w->perm[kk];
       w->perm[kk] = w->perm[p], w->perm[p] = tp;
     }
+    const aswNum ip = 1 / M[kk * m + kk];
+    w->invd[kk] = ip;
     for (int i = kk + 1; i < m; i++) {
-      aswNum f = M[i * m + kk] / M[kk * m + kk];
+      aswNum f = M[i * m + kk] * ip;
       M[i * m + kk] = f;
       for (int c = kk + 1; c < m; c++)
         M[i * m + c] -= f * M[kk * m + c];
@@ -755,7 +758,7 @@ static void lpSolveB(const lpWork* w, aswNum* v) {
   for (int i = m - 1; i >= 0; i--) {
     for (int l = i + 1; l < m; l++)
       t[i] -= M[i * m + l] * t[l];
-    t[i] /= M[i * m + i];
+    t[i] *= w->invd[i];
   }
   memcpy(v, t, sizeof(aswNum) * (size_t)m);
 }
@@ -769,7 +772,7 @@ static void lpSolveBT(const lpWork* w, aswNum* v) {
   for (int i = 0; i < m; i++) {
     for (int l = 0; l < i; l++)
       t[i] -= M[l * m + i] * t[l];
-    t[i] /= M[i * m + i];
+    t[i] *= w->invd[i];
   }
   for (int i = m - 1; i >= 0; i--) {
     for (int l = i + 1; l < m; l++)
