@@ -9,6 +9,7 @@
 // the small QP/LP solvers of qp.c; the joint reactions are the 22 multipliers of Eq. 12 in
 // body coordinates, found by least squares, whose residual checks the whole balance.
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "data.h"
@@ -90,16 +91,8 @@ static void bodyWrenches(const aswModel* m, const aswFrame* f, aswNum F[ASW_NBOD
 
 static void zeroLoads(aswFrame* f, int nmus) {
   f->nmus = nmus;
-  memset(f->act, 0, sizeof(f->act));
-  memset(f->mforce, 0, sizeof(f->mforce));
-  memset(f->rforce, 0, sizeof(f->rforce));
-  memset(f->rmoment, 0, sizeof(f->rmoment));
-  memset(f->rforce_local, 0, sizeof(f->rforce_local));
-  memset(f->rmoment_local, 0, sizeof(f->rmoment_local));
-  f->demand = f->capacity = f->margin = f->eq_residual = 0;
-  f->ceiling = 0;
-  f->act_iterations = 0;
-  f->act_status = 0;
+  // Every load output, act .. eq_residual (the end of aswFrame), in one pass.
+  memset((char*)f + offsetof(aswFrame, act), 0, sizeof(aswFrame) - offsetof(aswFrame, act));
 }
 
 // Reactions: lambda of Eq. 12 by least squares, then the wrench of each joint on its distal
