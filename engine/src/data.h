@@ -11,7 +11,7 @@
 #include "qp.h"
 
 // What asw_solveFrame computed at its final posture and asw_solveLoads needs again on the same
-// frame: grip target, kinematics, body twists and the factored grip Jacobian. asw_solveLoads
+// frame: grip target, kinematics and the factored grip Jacobian. asw_solveLoads
 // uses it only when the frame's pose, wheel angle and cockpit are bitwise those it was made
 // for.
 typedef struct aswPostureCache_ {
@@ -23,7 +23,6 @@ typedef struct aswPostureCache_ {
   aswKin k;
   aswNullSpace ns;
   aswNum rcond;                 // a lower bound of aswn_factor's pivot ratio for ns
-  aswNum J[ASW_NQ * ASW_NDOF];  // aswk_jacobian of k
 } aswPostureCache;
 
 struct aswData_ {

@@ -191,11 +191,8 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
   const int n = m->nmus;
   int hit = 0;
   P->n = n;
-  // Grip target, kinematics, body twists and the null space of the grip Jacobian: from the
-  // posture solver when it left them for exactly this pose, wheel angle and cockpit, else
-  // computed here.
-  aswNum Jloc[ASW_NQ * ASW_NDOF];
-  const aswNum* J = Jloc;
+  // Grip target, kinematics and the null space of the grip Jacobian: from the posture solver
+  // when it left them for exactly this pose, wheel angle and cockpit, else computed here.
   if (pc && pc->valid && memcmp(&pc->pose, &f->pose, sizeof(aswPose)) == 0 &&
       memcmp(&pc->theta, &f->theta, sizeof(aswNum)) == 0 &&
       sameCockpit(&pc->cockpit, c)) {
@@ -204,28 +201,36 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
     P->g = pc->grip;
     P->k = pc->k;
     P->ns = pc->ns;
-    J = pc->J;
   } else {
     aswNum gv[ASW_NGRIP], G[ASW_NGRIP * ASW_NDOF];
     asw_grip(c, f->theta, &P->g);
     aswk_forward(m, &f->pose, &P->k);
-    aswk_jacobian(&P->k, Jloc);
     aswk_grip(&P->k, &P->g, gv, G);
     if (aswn_factor(&P->ns, G) < 1e-12) return -1;
   }
   const aswNullSpace* ns = &P->ns;
 
-  // tau_dyn = J^T (M qdd + gyro - F_grav)
+  // tau_dyn = J^T (M qdd + gyro - F_grav): coordinate j moves bodies firstBody[j] .. hand, each
+  // by axis_j x (r_b - org_j) and axis_j, so tau_j = axis_j . (SM - org_j x SF) with SF, SM the
+  // sums over those bodies of F_b and of r_b x F_b + M_b (J is never formed).
   bodyWrenches(m, f, P->F, P->M);
-  for (int j = 0; j < ASW_NDOF; j++) {
-    aswNum sum = 0;
-    for (int b = aswk_firstBody[j]; b < ASW_NBODY; b++) {
-      for (int i = 0; i < 3; i++) {
-        sum += J[(6 * b + i) * ASW_NDOF + j] * P->F[b][i] +
-               J[(6 * b + 3 + i) * ASW_NDOF + j] * P->M[b][i];
-      }
+  aswNum SF[ASW_NBODY + 1][3], SM[ASW_NBODY + 1][3];
+  memset(SF[ASW_NBODY], 0, sizeof(SF[ASW_NBODY]));
+  memset(SM[ASW_NBODY], 0, sizeof(SM[ASW_NBODY]));
+  for (int b = ASW_NBODY - 1; b >= 0; b--) {
+    aswNum rxf[3];
+    aswu_cross3(rxf, P->k.b.pos[b], P->F[b]);
+    for (int i = 0; i < 3; i++) {
+      SF[b][i] = SF[b + 1][i] + P->F[b][i];
+      SM[b][i] = SM[b + 1][i] + rxf[i] + P->M[b][i];
     }
-    P->rhs[j] = sum;
+  }
+  for (int j = 0; j < ASW_NDOF; j++) {
+    const int b = aswk_firstBody[j];
+    aswNum oxf[3], t[3];
+    aswu_cross3(oxf, P->k.org[j], SF[b]);
+    aswu_sub3(t, SM[b], oxf);
+    P->rhs[j] = aswu_dot3(P->k.axis[j], t);
   }
 
   // Row 2 (steering torque): the torque of the knob force mu_pos on the wheel is

@@ -369,6 +369,17 @@ static void bodyRates(const aswKin* k, const aswNum mu[ASW_NDOF][3], const aswNu
   }
 }
 
+void aswk_bodyRates(const aswKin* k, const aswNum z[ASW_NDOF], aswNum om[ASW_NBODY][3],
+                    aswNum v[ASW_NBODY][3]) {
+  aswNum mu[ASW_NDOF][3], Mb[ASW_NBODY][3];
+  for (int j = 0; j < ASW_NDOF; j++) aswu_cross3(mu[j], k->org[j], k->axis[j]);
+  bodyRates(k, (const aswNum(*)[3])mu, z, om, Mb);
+  for (int b = 0; b < ASW_NBODY; b++) {
+    aswu_cross3(v[b], om[b], k->b.pos[b]);
+    aswu_add3(v[b], v[b], Mb[b]);
+  }
+}
+
 #define ASWK_MAXDIR 8
 
 void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip,

@@ -68,6 +68,11 @@ void aswk_grip(const aswKin* k, const aswGrip* grip, aswNum g[ASW_NGRIP], aswNum
 // J[24][7] with rows (body k: v 3, omega 3) = q-order of asw_constraints.
 void aswk_jacobian(const aswKin* k, aswNum J[ASW_NQ * ASW_NDOF]);
 
+// Angular velocity om and CoM velocity v of every body for joint rates z: the body twists J z
+// without forming J.
+void aswk_bodyRates(const aswKin* k, const aswNum z[ASW_NDOF], aswNum om[ASW_NBODY][3],
+                    aswNum v[ASW_NBODY][3]);
+
 // Upper bound on the distance from O to the grip point P over all postures [m].
 aswNum aswk_maxReach(const aswModel* m);
 

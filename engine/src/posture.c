@@ -942,9 +942,6 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
 
   // Body rates: J x' and J x'' plus the velocity-product part, the second derivative of the
   // body motion along the line (for rotations w(s) = log(R(s) R(0)^T): d omega / ds = w''(0)).
-  aswNum Jloc[ASW_NQ * ASW_NDOF];
-  aswNum* J = pc ? pc->J : Jloc;
-  aswk_jacobian(&e0->k, J);
   if (pc) {
     pc->valid = 1;
     pc->pose = *p;
@@ -955,6 +952,10 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
     pc->ns = ns;
     pc->rcond = ns0 ? 1e-10 : rcond;  // sqp accepted ns0 only above 1e-10
   }
+  aswNum Ja[ASW_NBODY][3], Jdw[ASW_NBODY][3];
+  aswk_bodyRates(&e0->k, xd, W, V);
+  aswk_bodyRates(&e0->k, xdd, Jdw, Ja);
+  const aswNum ih2 = 1 / (h * h);
   for (int k = 0; k < ASW_NBODY; k++) {
     aswNum w[2][3], Rrel[9];
     for (int q = 0; q < 2; q++) {
@@ -962,19 +963,8 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
       aswu_logRot(w[q], Rrel);
     }
     for (int i = 0; i < 3; i++) {
-      const aswNum* Jv = J + (6 * k + i) * ASW_NDOF;
-      const aswNum* Jw = J + (6 * k + 3 + i) * ASW_NDOF;
-      aswNum v = 0, om = 0, a = 0, dom = 0;
-      for (int j = 0; j < ASW_NDOF; j++) {
-        v += Jv[j] * xd[j];
-        om += Jw[j] * xd[j];
-        a += Jv[j] * xdd[j];
-        dom += Jw[j] * xdd[j];
-      }
-      V[k][i] = v;
-      W[k][i] = om;
-      A[k][i] = a + (es[0].k.b.pos[k][i] + es[1].k.b.pos[k][i] - 2 * e0->k.b.pos[k][i]) / (h * h);
-      dW[k][i] = dom + (w[0][i] + w[1][i]) / (h * h);
+      A[k][i] = Ja[k][i] + (es[0].k.b.pos[k][i] + es[1].k.b.pos[k][i] - 2 * e0->k.b.pos[k][i]) * ih2;
+      dW[k][i] = Jdw[k][i] + (w[0][i] + w[1][i]) * ih2;
     }
   }
   return 1;

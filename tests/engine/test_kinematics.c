@@ -648,6 +648,37 @@ Test(kinematics, lagrangian_rate_against_differences) {
   fdAssert(&sk, "K z (aswk_lagrangianRate, 8 directions)", 1e-3);
 }
 
+// aswk_bodyRates (angular and CoM velocities from the joint screws) against the body twists
+// aswk_jacobian forms, J z, at random poses and rates.
+Test(kinematics, body_rates_equal_jacobian_times_rates) {
+  aswModel m;
+  fixture_paperKinematics(&m);
+  unsigned long long rng = 0x5eed0019u;
+  double worst = 0;
+  for (int t = 0; t < 200; t++) {
+    aswPose p;
+    aswKin k;
+    fixture_randomPose(&p, &rng);
+    aswk_forward(&m, &p, &k);
+    double z[ASW_NDOF], J[ASW_NQ * ASW_NDOF], om[ASW_NBODY][3], v[ASW_NBODY][3];
+    for (int j = 0; j < ASW_NDOF; j++) z[j] = 2 * fixture_rand(&rng) - 1;
+    aswk_jacobian(&k, J);
+    aswk_bodyRates(&k, z, om, v);
+    for (int b = 0; b < ASW_NBODY; b++) {
+      for (int c = 0; c < 3; c++) {
+        double jv = 0, jw = 0;
+        for (int j = 0; j < ASW_NDOF; j++) {
+          jv += J[(6 * b + c) * ASW_NDOF + j] * z[j];
+          jw += J[(6 * b + 3 + c) * ASW_NDOF + j] * z[j];
+        }
+        worst = fmax(worst, fmax(fabs(jv - v[b][c]), fabs(jw - om[b][c])));
+      }
+    }
+  }
+  cr_log_info("aswk_bodyRates vs J z: %.2e", worst);
+  cr_assert(worst < 1e-14, "body rates differ from J z by %.3e", worst);
+}
+
 // aswu_expRot's series branch (|w| < 1e-4) against the Rodrigues formula in long double, on
 // both sides of the switch; and aswk_step's conditional re-orthonormalization: a million
 // random small steps leave R^T R within 1e-14 of the identity.
