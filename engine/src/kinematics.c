@@ -414,7 +414,7 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
     static const int angleGroup[ASW_NANGLE] = {0, 0, 0, 1, 2, 2, 2, 3, 3};
     const aswNum zero[3] = {0, 0, 0};
     aswNum dS[ASWK_MAXDIR][4][3];
-    memset(dS, 0, sizeof(dS));
+    memset(dS, 0, sizeof(dS[0]) * (size_t)nq);
     for (int i = 0; i < ASW_NANGLE; i++) {
       const AngleDef* ad = &angleDefs[i];
       const aswNum* RA = ad->prox >= 0 ? bd->R[ad->prox] : NULL;
