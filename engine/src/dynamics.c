@@ -328,11 +328,13 @@ static aswNum reactionsFast(const aswModel* m, const aswLoadProblem* P, const as
   const aswKin* k = &P->k;
   const int n = m->nmus;
   // Knob: mu from G_B^T mu = (tau_dyn - tau_mus)_B.
+  // All seven coordinates per muscle (the arms are 0 outside [j0, j0 + nj)): a fixed-length
+  // loop keeps the seven sums in registers.
   aswNum res[ASW_NDOF], mu[ASW_NGRIP];
   for (int j = 0; j < ASW_NDOF; j++) res[j] = -P->rhs[j];
   for (int i = 0; i < n; i++) {
     const aswNum fa = P->Fact[i] * a[i];
-    for (int j = P->j0[i]; j < P->j0[i] + P->nj[i]; j++) res[j] += P->arm[i][j] * fa;
+    for (int j = 0; j < ASW_NDOF; j++) res[j] += P->arm[i][j] * fa;
   }
   aswn_multipliers(&P->ns, res, mu);
   aswNum fk[3] = {mu[0], mu[1], mu[2]}, mk[3], u[3], ut[3], ut2[3];
