@@ -248,7 +248,7 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
   // (the 7 x n generalized forces are never formed). Velocities from the body velocity fields
   // v(p) = (v_b - w_b x r_b) + w_b x p.
   aswNum mu[ASW_NDOF][3], vb[ASW_NBODY][3];
-  aswm_jointMoments(&P->k, mu);
+  aswk_jointMoments(&P->k, mu);
   for (int b = 0; b < ASW_NBODY; b++) {
     aswNum t[3];
     aswu_cross3(t, f->omega[b], P->k.b.pos[b]);
@@ -286,8 +286,6 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
     aswm_arms(m, &P->k, (const aswNum(*)[3])mu, i, &P->paths[i], arm);
     int j0;
     const int nj = aswm_armRange(m, i, &j0);
-    P->j0[i] = (unsigned char)j0;
-    P->nj[i] = (unsigned char)nj;
     const aswNum fa = P->Fact[i], fp = P->Fpas[i];
     aswNum w0 = 0, w1 = 0, w2 = 0;
     for (int j = j0; j < j0 + nj; j++) {

@@ -15,8 +15,8 @@ typedef struct aswLoadProblem_ {
   aswNum W[3 * ASW_MAXMUS];       // rows: null-space equilibrium (2), knob torque (1) [N m]
   aswNum b[3];                    // right-hand sides; b[2] includes -torque_required
   aswNum yr;                      // b[2] + torque_required (the torque row without T)
-  aswNum arm[ASW_MAXMUS][ASW_NDOF];  // moment arms r_j = -dl/dx_j [m per rad]
-  unsigned char j0[ASW_MAXMUS], nj[ASW_MAXMUS];  // the nonzero ones: j0 .. j0 + nj - 1
+  aswNum arm[ASW_MAXMUS][ASW_NDOF];  // moment arms r_j = -dl/dx_j [m per rad] (0 where a
+                                     // coordinate moves both ends or neither)
   aswNum Fact[ASW_MAXMUS], Fpas[ASW_MAXMUS];  // F0 f1 f2 and F0 f3 [N]
   aswNum length[ASW_MAXMUS], vel[ASW_MAXMUS];
   aswNum F[ASW_NBODY][3], M[ASW_NBODY][3];    // m (a - g), I dw + w x I w per body

@@ -157,15 +157,22 @@ void aswk_jacobian(const aswKin* k, aswNum J[ASW_NQ * ASW_NDOF]) {
 // increment of A by minus that: the gradients are cross products of global columns, with no
 // matrix product and no change of frame.
 
+// Column c of R (NULL: the identity) into v.
+static inline void column(const aswNum* R, int c, aswNum v[3]) {
+  if (R) {
+    v[0] = R[c], v[1] = R[3 + c], v[2] = R[6 + c];
+  } else {
+    v[0] = v[1] = v[2] = 0;
+    v[c] = 1;
+  }
+}
+
 // s a_i . b_j and its gradient s b_j x a_i for increments of B (A = NULL: the identity).
 static inline aswNum entryG(const aswNum* A, int i, const aswNum* B, int j, aswNum s,
                             aswNum g[3]) {
-  aswNum a[3] = {0, 0, 0}, bj[3] = {B[j], B[3 + j], B[6 + j]};
-  if (A) {
-    a[0] = A[i], a[1] = A[3 + i], a[2] = A[6 + i];
-  } else {
-    a[i] = 1;
-  }
+  aswNum a[3], bj[3];
+  column(A, i, a);
+  column(B, j, bj);
   aswu_cross3(g, bj, a);
   aswu_scl3(g, g, s);
   return s * aswu_dot3(a, bj);
@@ -319,16 +326,6 @@ static const AngleDef angleDefs[ASW_NANGLE] = {
     {ASW_HUMERUS, ASW_RADIUS, 0, 1, 2, 1, 1, -1, 1},  {ASW_RADIUS, ASW_HAND, 0, 0, 2, 2, 2, 1, 1},
     {ASW_RADIUS, ASW_HAND, 0, 1, 0, 1, 1, 1, 1}};
 
-// Column c of R (NULL: the identity) into v.
-static inline void column(const aswNum* R, int c, aswNum v[3]) {
-  if (R) {
-    v[0] = R[c], v[1] = R[3 + c], v[2] = R[6 + c];
-  } else {
-    v[0] = v[1] = v[2] = 0;
-    v[c] = 1;
-  }
-}
-
 // An entry E = s a . b of a relative rotation with its gradient g = s b x a.
 typedef struct {
   aswNum a[3], b[3], ab, s;
@@ -369,10 +366,14 @@ static void bodyRates(const aswKin* k, const aswNum mu[ASW_NDOF][3], const aswNu
   }
 }
 
+void aswk_jointMoments(const aswKin* k, aswNum mu[ASW_NDOF][3]) {
+  for (int j = 0; j < ASW_NDOF; j++) aswu_cross3(mu[j], k->org[j], k->axis[j]);
+}
+
 void aswk_bodyRates(const aswKin* k, const aswNum z[ASW_NDOF], aswNum om[ASW_NBODY][3],
                     aswNum v[ASW_NBODY][3]) {
   aswNum mu[ASW_NDOF][3], Mb[ASW_NBODY][3];
-  for (int j = 0; j < ASW_NDOF; j++) aswu_cross3(mu[j], k->org[j], k->axis[j]);
+  aswk_jointMoments(k, mu);
   bodyRates(k, (const aswNum(*)[3])mu, z, om, Mb);
   for (int b = 0; b < ASW_NBODY; b++) {
     aswu_cross3(v[b], om[b], k->b.pos[b]);
@@ -403,7 +404,7 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
     d2H[i] = 12 * m->weight[i] * u * u / (half * half);
   }
   aswNum mu[ASW_NDOF][3];
-  for (int j = 0; j < ASW_NDOF; j++) aswu_cross3(mu[j], k->org[j], k->axis[j]);
+  aswk_jointMoments(k, mu);
   for (int q0 = 0; q0 < nd; q0 += ASWK_MAXDIR) {
     const int nq = nd - q0 < ASWK_MAXDIR ? nd - q0 : ASWK_MAXDIR;
     aswNum Om[ASWK_MAXDIR][ASW_NBODY][3], Mb[ASWK_MAXDIR][ASW_NBODY][3];

@@ -66,7 +66,12 @@ void aswk_grip(const aswKin* k, const aswGrip* grip, aswNum g[ASW_NGRIP], aswNum
 
 // Body twists (omega, v) of every body for unit rate of each joint coordinate:
 // J[24][7] with rows (body k: v 3, omega 3) = q-order of asw_constraints.
+// (The engine itself uses aswk_bodyRates; this explicit form is the tests' reference.)
 void aswk_jacobian(const aswKin* k, aswNum J[ASW_NQ * ASW_NDOF]);
+
+// Moments mu_j = org_j x axis_j of the joint axes about the origin [m]: the velocity of a
+// point p moved by coordinate j at unit rate is axis_j x p + mu_j.
+void aswk_jointMoments(const aswKin* k, aswNum mu[ASW_NDOF][3]);
 
 // Angular velocity om and CoM velocity v of every body for joint rates z: the body twists J z
 // without forming J.

@@ -23,15 +23,11 @@ aswNum asw_f3(aswNum x) {
   return aswm_f3(x);
 }
 
-void aswm_jointMoments(const aswKin* k, aswNum mu[ASW_NDOF][3]) {
-  for (int j = 0; j < ASW_NDOF; j++) aswu_cross3(mu[j], k->org[j], k->axis[j]);
-}
-
 void asw_muscleGeometry(const aswModel* m, const aswPose* p, aswNum* length, aswNum* arm) {
   aswKin k;
   aswNum mu[ASW_NDOF][3];
   aswk_forward(m, p, &k);
-  aswm_jointMoments(&k, mu);
+  aswk_jointMoments(&k, mu);
   for (int i = 0; i < m->nmus; i++) {
     aswMusPath mp;
     aswm_path(m, &k.b, i, &mp);

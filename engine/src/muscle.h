@@ -57,10 +57,6 @@ static inline void aswm_path(const aswModel* m, const aswBodies* b, int i, aswMu
   mp->l = aswu_normalize3(mp->e);
 }
 
-// Moments mu_j = org_j x axis_j of the joint axes about the origin [m], once per posture: the
-// velocity of a point p moved by coordinate j at unit rate is axis_j x p + mu_j.
-void aswm_jointMoments(const aswKin* k, aswNum mu[ASW_NDOF][3]);
-
 // The joint coordinates that move exactly one end of muscle i: [*j0, *j0 + count), count
 // returned (the moment arms of all the others are 0). The coordinates are ordered by the first
 // body they move (aswk_firstBody), so the ones that move body b but not body a < b (a = -1: the
@@ -75,7 +71,7 @@ static inline int aswm_armRange(const aswModel* m, int i, int* j0) {
 }
 
 // Moment arms r_j = -dl/dx_j of muscle i (7 joint coordinates) [m per rad]; mu from
-// aswm_jointMoments of the same kinematics.
+// aswk_jointMoments of the same kinematics.
 static inline void aswm_arms(const aswModel* m, const aswKin* k, const aswNum mu[ASW_NDOF][3],
                              int i, const aswMusPath* mp, aswNum arm[ASW_NDOF]) {
   // dl/dx_j = e . (v1_j - v0_j), v_j = axis_j x p + mu_j the velocity of an end point that

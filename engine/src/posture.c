@@ -205,17 +205,22 @@ static int restore(const aswModel* m, const Target* tg, aswPose* p, int maxit, l
   return c <= 1e-9;
 }
 
-// The Newton step py + Z pz with the curvature carried in P (layout of aswData.P: Z, B and,
-// when useKZ, K Z of an earlier solution), transported to this null space as in sqp: the step
-// its first iteration takes without a new evaluation.
-static void carriedStep(const aswNullSpace* ns, const aswNum* P, int useKZ, const aswNum py[],
-                        const aswNum rg[2], aswNum dx[]) {
-  const aswNum *Zp = P, *Bp = P + 2 * ASW_NDOF, *KZp = P + 2 * ASW_NDOF + 4;
-  aswNum T[4] = {0, 0, 0, 0}, B[4], w[2] = {0, 0}, rgc[2] = {rg[0], rg[1]};
+// x = py + Z z with B z = -c (B symmetric positive definite, 2 x 2).
+static void nullSolve(const aswNullSpace* ns, const aswNum B[4], const aswNum py[ASW_NDOF],
+                      const aswNum cz[2], aswNum x[ASW_NDOF]) {
+  aswNum dt = B[0] * B[3] - B[1] * B[2];
+  aswNum z0 = -(B[3] * cz[0] - B[1] * cz[1]) / dt, z1 = -(-B[2] * cz[0] + B[0] * cz[1]) / dt;
+  for (int i = 0; i < ASW_NDOF; i++) x[i] = py[i] + ASWN_Z(ns, i, 0) * z0 + ASWN_Z(ns, i, 1) * z1;
+}
+
+// The curvature carried in P (layout of aswData.P: Zp, Bp, then K Zp) moved to the null space
+// of ns: T = Z^T Zp and B = T Bp T^T.
+static void carriedCurvature(const aswNullSpace* ns, const aswNum* P, aswNum T[4], aswNum B[4]) {
+  const aswNum *Zp = P, *Bp = P + 2 * ASW_NDOF;
+  for (int q = 0; q < 4; q++) T[q] = 0;
   for (int i = 0; i < ASW_NDOF; i++) {
     for (int r = 0; r < 2; r++) {
       for (int c = 0; c < 2; c++) T[r * 2 + c] += ASWN_Z(ns, i, r) * Zp[i * 2 + c];
-      if (useKZ) w[r] += KZp[r * ASW_NDOF + i] * py[i];
     }
   }
   for (int r = 0; r < 2; r++) {
@@ -226,11 +231,29 @@ static void carriedStep(const aswNullSpace* ns, const aswNum* P, int useKZ, cons
       }
       B[r * 2 + c] = sum;
     }
-    rgc[r] += T[r * 2] * w[0] + T[r * 2 + 1] * w[1];
   }
-  const aswNum dt = B[0] * B[3] - B[1] * B[2];
-  const aswNum pz0 = -(B[3] * rgc[0] - B[1] * rgc[1]) / dt, pz1 = -(-B[2] * rgc[0] + B[0] * rgc[1]) / dt;
-  for (int i = 0; i < ASW_NDOF; i++) dx[i] = py[i] + ASWN_Z(ns, i, 0) * pz0 + ASWN_Z(ns, i, 1) * pz1;
+}
+
+// The first step's cross term Z^T K p_y from the K Zp carried in P: (Z^T Zp) (K Zp)^T p_y
+// (T from carriedCurvature), added to rgc.
+static void carriedCross(const aswNum* P, const aswNum T[4], const aswNum py[ASW_NDOF],
+                         aswNum rgc[2]) {
+  const aswNum* KZp = P + 2 * ASW_NDOF + 4;
+  aswNum w[2] = {0, 0};
+  for (int i = 0; i < ASW_NDOF; i++) {
+    for (int a = 0; a < 2; a++) w[a] += KZp[a * ASW_NDOF + i] * py[i];
+  }
+  for (int r = 0; r < 2; r++) rgc[r] += T[r * 2] * w[0] + T[r * 2 + 1] * w[1];
+}
+
+// The Newton step the first SQP iteration takes from the carried curvature (and, when useKZ,
+// its cross term) without a new evaluation.
+static void carriedStep(const aswNullSpace* ns, const aswNum* P, int useKZ, const aswNum py[],
+                        const aswNum rg[2], aswNum dx[]) {
+  aswNum T[4], B[4], rgc[2] = {rg[0], rg[1]};
+  carriedCurvature(ns, P, T, B);
+  if (useKZ) carriedCross(P, T, py, rgc);
+  nullSolve(ns, B, py, rgc, dx);
 }
 
 // Null-space SQP from pose p (modified in place).
@@ -292,7 +315,7 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
     // Reduced Hessian Z^T (d grad L) Z: by differences along Z while the steps are large; once
     // they are small the previous one (carried over to the new null space) is accurate enough
     // and saves two evaluations per iteration.
-    aswNum B[4];
+    aswNum B[4], T[4];
     // A carried-over curvature that does not converge within two steps is refreshed.
     if (!haveP || lastStep > 1e-3 || (it >= 2 && !fresh)) {
       fresh = 1;
@@ -329,23 +352,7 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
       memcpy(P + 2 * ASW_NDOF, B, sizeof(B));
       haveP = 1;
     } else {
-      // Carry it to the new null space: B = T Bp T^T with T = Z^T Zp.
-      const aswNum *Zp = P, *Bp = P + 2 * ASW_NDOF;
-      aswNum T[4] = {0, 0, 0, 0};
-      for (int i = 0; i < ASW_NDOF; i++) {
-        for (int r = 0; r < 2; r++) {
-          for (int c = 0; c < 2; c++) T[r * 2 + c] += ASWN_Z(&ns, i, r) * Zp[i * 2 + c];
-        }
-      }
-      for (int r = 0; r < 2; r++) {
-        for (int c = 0; c < 2; c++) {
-          aswNum sum = 0;
-          for (int a = 0; a < 2; a++) {
-            for (int b = 0; b < 2; b++) sum += T[r * 2 + a] * Bp[a * 2 + b] * T[c * 2 + b];
-          }
-          B[r * 2 + c] = sum;
-        }
-      }
+      carriedCurvature(&ns, P, T, B);  // carry it to the new null space
     }
     memcpy(info->B, B, sizeof(B));
     // Cross term Z^T (d grad L) p_y: without it the grip correction of a warm start would
@@ -356,15 +363,7 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
       // From the previous solution's K Zp, carried to this null space like B: Z^T K p_y =
       // (Z^T Zp) (K Zp)^T p_y, up to terms of the order of the step between the frames times
       // |p_y|, which the predictor keeps small. Saves the evaluation below.
-      const aswNum *Zp = P, *KZp = P + 2 * ASW_NDOF + 4;
-      aswNum w[2] = {0, 0}, T[4] = {0, 0, 0, 0};
-      for (int i = 0; i < ASW_NDOF; i++) {
-        for (int a = 0; a < 2; a++) {
-          w[a] += KZp[a * ASW_NDOF + i] * py[i];
-          for (int r = 0; r < 2; r++) T[r * 2 + a] += ASWN_Z(&ns, i, r) * Zp[i * 2 + a];
-        }
-      }
-      for (int r = 0; r < 2; r++) rgc[r] += T[r * 2] * w[0] + T[r * 2 + 1] * w[1];
+      carriedCross(P, T, py, rgc);
     } else if (it == 0 && pyn > 1e-13 && pyn < 1e-2) {
       if (!(!haveP || lastStep > 1e-3)) lagGrad(&e, lam, gl);
       aswPose pj = *p;
@@ -379,10 +378,8 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
         rgc[r] += sum;
       }
     }
-    aswNum dt = B[0] * B[3] - B[1] * B[2];
-    aswNum pz[2] = {-(B[3] * rgc[0] - B[1] * rgc[1]) / dt, -(-B[2] * rgc[0] + B[0] * rgc[1]) / dt};
     aswNum dx[ASW_NDOF];
-    for (int i = 0; i < ASW_NDOF; i++) dx[i] = py[i] + ASWN_Z(&ns, i, 0) * pz[0] + ASWN_Z(&ns, i, 1) * pz[1];
+    nullSolve(&ns, B, py, rgc, dx);
     aswNum n = norm(dx, ASW_NDOF);
     if (n <= opt->step_tol && info->cg <= 10 * opt->constraint_tol) {
       // The remaining Newton step is below the accuracy asked for: take it and stop. Its size
@@ -826,14 +823,6 @@ static void gripTheta(const Eval* e, const aswCockpit* c, const Target* tg, aswN
   aswk_grip(&e->k, &dt, gth, Gth);
   for (int i = 0; i < 3; i++) gth[i] = -dt.point[i];
   memset(Gth, 0, sizeof(aswNum) * 3 * ASW_NDOF);
-}
-
-// x = py + Z z with B z = -c (B symmetric positive definite, 2 x 2).
-static void nullSolve(const aswNullSpace* ns, const aswNum B[4], const aswNum py[ASW_NDOF],
-                      const aswNum cz[2], aswNum x[ASW_NDOF]) {
-  aswNum dt = B[0] * B[3] - B[1] * B[2];
-  aswNum z0 = -(B[3] * cz[0] - B[1] * cz[1]) / dt, z1 = -(-B[2] * cz[0] + B[0] * cz[1]) / dt;
-  for (int i = 0; i < ASW_NDOF; i++) x[i] = py[i] + ASWN_Z(ns, i, 0) * z0 + ASWN_Z(ns, i, 1) * z1;
 }
 
 // First and second theta-derivatives of the posture at the converged pose p (evaluation e0),
