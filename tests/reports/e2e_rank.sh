@@ -3,14 +3,9 @@
 # h5py, docs/hdf5.md): ranking order, tie-breaker and exclusions in the CSV; the stored
 # ranking.h5 of a run directory; messages and exit codes for bad input (docs/cli.md).
 set -u
-BIN=${ASW_BIN:-build/armsweep}
-ROOT=${ASW_ROOT:-.}
-PY=/usr/bin/python3
-[ -x "$BIN" ] || { echo "skip: no $BIN"; exit 77; }
-$PY -c "import h5py, numpy" 2>/dev/null || { echo "skip: no h5py for /usr/bin/python3"; exit 77; }
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+. "${ASW_ROOT:-.}/tests/common/e2e.sh"
+need_py h5py
+need_py numpy
 $PY "$ROOT/tests/reports/mk_results.py" "$T/hand.h5" || fail "mk_results.py"
 
 # Exit code and message of one command: expect CODE PATTERN -- ARGS...

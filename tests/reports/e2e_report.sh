@@ -6,16 +6,11 @@
 # PASS/FAIL and best layouts against the ranking rules, plots present, md/csv tables = HTML's.
 # The disability report is kept in $ASW_BUILD/test-artifacts/ for the browser test.
 set -u
-BIN=${ASW_BIN:-build/armsweep}
-ROOT=${ASW_ROOT:-.}
+. "${ASW_ROOT:-.}/tests/common/e2e.sh"
 ART=${ASW_BUILD:-$ROOT/build}/test-artifacts
-PY=/usr/bin/python3
-[ -x "$BIN" ] || { echo "skip: no $BIN"; exit 77; }
-$PY -c "import h5py, numpy" 2>/dev/null || { echo "skip: no h5py for /usr/bin/python3"; exit 77; }
-$PY -c "import html5lib" 2>/dev/null || { echo "skip: no html5lib for /usr/bin/python3 (python3-html5lib)"; exit 77; }
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+need_py h5py
+need_py numpy
+need_py html5lib python3-html5lib
 mkdir -p "$ART"
 
 # The shipped study at a lower frame rate (the only change).

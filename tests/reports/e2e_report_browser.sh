@@ -6,16 +6,10 @@
 # (report.pdf, several A4 pages). Uses the report that e2e_report.sh keeps in
 # test-artifacts/, or makes one from the paper reproduction.
 set -u
-BIN=${ASW_BIN:-build/armsweep}
-ROOT=${ASW_ROOT:-.}
-ART=${ASW_BUILD:-$ROOT/build}/test-artifacts
 CHROME=/usr/bin/chromium
-PY=/usr/bin/python3
 [ -x "$CHROME" ] || { echo "skip: $CHROME is not installed (Debian package chromium; make deps installs it)"; exit 77; }
-[ -x "$BIN" ] || { echo "skip: no $BIN"; exit 77; }
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+. "${ASW_ROOT:-.}/tests/common/e2e.sh"
+ART=${ASW_BUILD:-$ROOT/build}/test-artifacts
 mkdir -p "$ART"
 REPORT=$ART/report.html
 if [ ! -s "$REPORT" ] || [ "$REPORT" -ot "$BIN" ]; then

@@ -2,13 +2,9 @@
 # A real third-party reader: Debian's h5py reads results.h5 (virtual datasets over the shards)
 # and checks values and units against `armsweep case` run with the same parameters.
 set -u
-BIN=${ASW_BIN:-build/armsweep}
-ROOT=${ASW_ROOT:-.}
-PY=/usr/bin/python3
-[ -x "$BIN" ] || { echo "skip: no $BIN"; exit 77; }
-$PY -c "import h5py, numpy" 2>/dev/null || { echo "skip: no h5py for /usr/bin/python3"; exit 77; }
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+. "${ASW_ROOT:-.}/tests/common/e2e.sh"
+need_py h5py
+need_py numpy
 "$BIN" run "$ROOT/tests/studies/h5py.yaml" -o "$T/out" -j 2 --quiet
 rc=$?
 [ "$rc" = 0 ] || [ "$rc" = 3 ] || { echo "FAIL: run exited $rc"; exit 1; }

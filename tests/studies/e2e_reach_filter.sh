@@ -5,14 +5,9 @@
 # cases. A variant with run_filtered: true and no mesh runs the filtered case anyway and stores
 # no clearance datasets.
 set -u
-BIN=${ASW_BIN:-build/armsweep}
-ROOT=${ASW_ROOT:-.}
-PY=/usr/bin/python3
-[ -x "$BIN" ] || { echo "skip: no $BIN"; exit 77; }
-$PY -c "import h5py, numpy" 2>/dev/null || { echo "skip: no h5py for /usr/bin/python3"; exit 77; }
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+. "${ASW_ROOT:-.}/tests/common/e2e.sh"
+need_py h5py
+need_py numpy
 
 "$BIN" run "$ROOT/tests/studies/reach.yaml" -o "$T/out" -j 2 --quiet
 rc=$?

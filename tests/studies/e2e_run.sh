@@ -3,13 +3,8 @@
 # each resumed, give the uninterrupted results; SIGINT exits 130 and resumes the same way;
 # a changed study is refused unless forced; info; pack. Exit 0 pass, 77 skip, else fail.
 set -u
-BIN=${ASW_BIN:-build/armsweep}
-ROOT=${ASW_ROOT:-.}
-PY=/usr/bin/python3
-[ -x "$BIN" ] || { echo "skip: no $BIN"; exit 77; }
-$PY -c "import h5py" 2>/dev/null || { echo "skip: no h5py for /usr/bin/python3"; exit 77; }
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
+. "${ASW_ROOT:-.}/tests/common/e2e.sh"
+need_py h5py
 STUDY=$ROOT/tests/studies/kill.yaml
 CMP="$PY $ROOT/tests/studies/h5compare.py"
 fails=0
