@@ -306,6 +306,107 @@ static int reportParseErrors(ysCtx* c) {
   return n;
 }
 
+// Explicit mapping keys ("? key") are screened out before libfyaml sees the text: armsweep's
+// files never need them, and libfyaml 0.7.12 (Debian 12) frees a saved simple key twice when an
+// explicit key's line holds a tab after a ':' ("? g:<TAB>:" crashes fy_parser_destroy). The scan
+// is written here because no parser can be asked without running the faulty one: it skips
+// comments, quoted scalars and block-scalar bodies, and treats any other '?' followed by a blank
+// or the end of a line as the indicator. A plain scalar holding " ? " is refused too; the message
+// says to quote it.
+static bool isBlank(unsigned char ch) {
+  return ch == ' ' || ch == '\t';
+}
+
+static bool screenExplicitKeys(ysCtx* c, const unsigned char* s, size_t n) {
+  int line = 1, col = 1;
+  size_t i = 0;
+  char quote = 0;             // inside a quoted scalar: its quote character
+  bool lineStart = true;      // only blanks (and "- ", "? ", ": " indicators) so far on this line
+  int nodeCol = 0;            // column (0-based) of the current line's first node, past "- "/": "
+  int indent = 0;             // leading spaces of the current line
+  int blockAbove = -1;        // in a block scalar's body: lines indented deeper than this column
+  bool blockPending = false;  // a block scalar indicator was seen on this line
+  while (i < n) {
+    unsigned char ch = s[i];
+    if (col == 1 && !quote && blockAbove >= 0) {
+      // Block-scalar body: skip lines that are blank or indented beyond the parent node.
+      size_t j = i;
+      int ind = 0;
+      while (j < n && s[j] == ' ')
+        j++, ind++;
+      bool empty = j >= n || s[j] == '\n' || s[j] == '\r';
+      if (empty || ind > blockAbove) {
+        while (i < n && s[i] != '\n')
+          i++;
+        if (i < n) i++;
+        line++;
+        continue;
+      }
+      blockAbove = -1;
+    }
+    if (quote) {
+      if (quote == '"' && ch == '\\' && i + 1 < n && s[i + 1] != '\n') {
+        i += 2;
+        col += 2;
+        continue;
+      }
+      if (ch == (unsigned char)quote) {
+        if (quote == '\'' && i + 1 < n && s[i + 1] == '\'') {
+          i += 2;
+          col += 2;
+          continue;
+        }
+        quote = 0;
+      }
+    } else if (ch == '#' && (lineStart || (i > 0 && isBlank(s[i - 1])))) {
+      while (i < n && s[i] != '\n')
+        i++;
+      continue;
+    } else if ((ch == '\'' || ch == '"') &&
+               (lineStart || (i > 0 && (isBlank(s[i - 1]) || strchr("[{,", s[i - 1]))))) {
+      quote = (char)ch;
+    } else if (ch == '?' && (lineStart || isBlank(s[i - 1]) || strchr("[{,", s[i - 1])) &&
+               (i + 1 >= n || isBlank(s[i + 1]) || s[i + 1] == '\n' || s[i + 1] == '\r')) {
+      ys_reportAt(c, ASW_ERR_PARSE, line, col,
+                  "'?' followed by a blank starts an explicit mapping key, which armsweep files "
+                  "do not use: write 'key: value' (quote the text if the '?' belongs to a value)");
+      return false;
+    } else if ((ch == '|' || ch == '>') && (lineStart || isBlank(s[i - 1]))) {
+      // A block scalar indicator: '|' or '>', chomping/indentation indicators, then only
+      // blanks or a comment up to the end of the line.
+      size_t j = i + 1;
+      while (j < n && (s[j] == '-' || s[j] == '+' || (s[j] >= '0' && s[j] <= '9')))
+        j++;
+      while (j < n && isBlank(s[j]))
+        j++;
+      if (j >= n || s[j] == '\n' || s[j] == '\r' || (s[j] == '#' && isBlank(s[j - 1]))) {
+        blockPending = true;
+        if (lineStart) nodeCol = indent;  // "- |": the body is indented beyond the '-'
+      }
+    }
+    if (lineStart && !isBlank(ch) && ch != '\n' && !blockPending) {
+      bool indicator = (ch == '-' || ch == ':') && (i + 1 >= n || isBlank(s[i + 1]));
+      if (!indicator) {
+        lineStart = false;
+        nodeCol = col - 1;
+      }
+    }
+    if (ch == ' ' && lineStart && col - 1 == indent) indent++;
+    if (ch == '\n') {
+      line++;
+      col = 1;
+      indent = 0;
+      lineStart = true;
+      if (blockPending && !quote) blockAbove = nodeCol;
+      blockPending = false;
+    } else if ((ch & 0xC0) != 0x80) {
+      col++;
+    }
+    i++;
+  }
+  return true;
+}
+
 aswStatus ys_parseString(ysCtx* c, const char* text, size_t len) {
   if (c->diag || c->parser || c->doc) {
     ys_reportAt(c, ASW_ERR_INTERNAL, 0, 0, "a validation context parses one input only");
@@ -315,6 +416,7 @@ aswStatus ys_parseString(ysCtx* c, const char* text, size_t len) {
   c->text = text;
   c->len = len;
   if (len > 0 && !checkUtf8(c, (const unsigned char*)text, len)) return ASW_ERR_PARSE;
+  if (len > 0 && !screenExplicitKeys(c, (const unsigned char*)text, len)) return ASW_ERR_PARSE;
 
   struct fy_diag_cfg dcfg;
   fy_diag_cfg_default(&dcfg);

@@ -1071,3 +1071,38 @@ Test(model, yschema_numbers_and_helpers) {
   cr_expect_str_eq(err.where, "<input>");
   cr_expect_eq(err.code, ASW_ERR_RANGE);
 }
+
+// Explicit keys are refused before libfyaml parses (yschema.c: libfyaml 0.7.12 frees a saved key
+// twice on "? g:<TAB>:"), at the '?' and with the fix in the message; a '?' inside comments,
+// quoted scalars, block-scalar bodies or words is not an indicator and passes.
+Test(model, yschema_screens_explicit_keys) {
+  static const struct {
+    const char* text;
+    const char* where;  // NULL: must parse
+  } kCases[] = {
+      {"? g:\t:", "t.yaml:1:1: error: '?' followed by a blank"},
+      {"# Three cases\n? - n: a\nn: t\n", "t.yaml:2:1: error:"},
+      {"a:\n  ? g:\t:\n", "t.yaml:2:3: error:"},
+      {"a: [x, ? y]\n", "t.yaml:1:8: error:"},
+      {"a: 1\n- ?\n", "t.yaml:2:3: error:"},
+      {"a: is it ok ? yes\n", "t.yaml:1:13: error: "},
+      {"a: 'x ? y'\nb: \"p ? \\\" ? q\"\nc: it's ? \n", "t.yaml:3:9: error:"},
+      {"a: 'x ? y'  # a comment ? here\nb: \"p ? \\\" ? q\"\nc: what? yes\nd: ok?\n", NULL},
+      {"d: >-\n  line one ? two\n\n  ? three\ne: |2\n   ? four\nf:\n  - |\n    ? five\n  - x\n",
+       NULL},
+      {"g: 'it''s ? quoted'\nh: \"multi\n  line ? here\"\n", NULL},
+  };
+  for (size_t k = 0; k < sizeof(kCases) / sizeof(kCases[0]); k++) {
+    char out[1024];
+    ysCtx c;
+    ys_init(&c, "t.yaml", out, sizeof(out), 0);
+    aswStatus st = ys_parseString(&c, kCases[k].text, strlen(kCases[k].text));
+    if (kCases[k].where) {
+      cr_expect_eq(st, ASW_ERR_PARSE, "case %zu accepted", k);
+      cr_expect(strstr(out, kCases[k].where) != NULL, "case %zu: '%s'", k, out);
+    } else {
+      cr_expect_eq(st, ASW_OK, "case %zu refused: '%s'", k, out);
+    }
+    ys_close(&c);
+  }
+}

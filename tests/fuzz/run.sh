@@ -3,6 +3,8 @@
 #   bash tests/fuzz/run.sh BUILD SECONDS      (make fuzz does this with build-fuzz)
 # Seeds: the malformed-study and malformed-model corpora and the shipped files. A crash, a
 # leak or a hang (-timeout) fails the run; the failing input is left in BUILD/fuzz/.
+# FUZZ_SEED=N fixes libFuzzer's seed (CI does, so a failure there can be replayed with the same
+# seed); unset, each run draws its own.
 set -eu
 BUILD=${1:-build-fuzz}
 SECONDS_ALL=${2:-60}
@@ -29,7 +31,7 @@ for t in $targets; do
   corpus=$OUT/corpus_${t#fuzz_}
   echo "fuzz: $t for ${per}s"
   ( cd "$OUT" && "./$t" -max_total_time="$per" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
-      -print_final_stats=1 "corpus_${t#fuzz_}" ) 2>&1 | tail -n 12
+      ${FUZZ_SEED:+-seed=$FUZZ_SEED} -print_final_stats=1 "corpus_${t#fuzz_}" ) 2>&1 | tail -n 12
   status=${PIPESTATUS[0]}
   [ "$status" = 0 ] || { echo "fuzz: $t failed (status $status)"; exit 1; }
 done

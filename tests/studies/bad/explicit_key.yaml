@@ -1,0 +1,4 @@
+study: t
+cockpit:
+  ? tilt_deg:	:
+  radius_mm: 190
