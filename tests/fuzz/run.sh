@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Build and run the libFuzzer targets (clang) against BUILD/libarmsweep.a for SECONDS in all.
 #   bash tests/fuzz/run.sh BUILD SECONDS      (make fuzz does this with build-fuzz)
-# Seeds: the malformed-study and malformed-model corpora and the shipped files. A crash, a
+# Seeds: the malformed-study and malformed-model corpora, the shipped files and the inputs of
+# earlier findings (tests/fuzz/regress: each is run first, so a regression fails at once). A crash, a
 # leak or a hang (-timeout) fails the run; the failing input is left in BUILD/fuzz/.
 # FUZZ_SEED=N fixes libFuzzer's seed (CI does, so a failure there can be replayed with the same
 # seed); unset, each run draws its own.
@@ -24,9 +25,12 @@ for t in $targets; do
     "$BUILD/libarmsweep.a" $LIBS
 done
 mkdir -p "$OUT/corpus_study" "$OUT/corpus_model"
-cp tests/studies/bad/*.yaml studies/*.yaml tests/studies/*.yaml "$OUT/corpus_study/" 2>/dev/null || true
-cp tests/engine/bad_models/*.yaml engine/models/*.yaml "$OUT/corpus_model/" 2>/dev/null || true
+cp tests/studies/bad/*.yaml studies/*.yaml tests/studies/*.yaml tests/fuzz/regress/*.yaml \
+  "$OUT/corpus_study/" 2>/dev/null || true
+cp tests/engine/bad_models/*.yaml engine/models/*.yaml tests/fuzz/regress/*.yaml \
+  "$OUT/corpus_model/" 2>/dev/null || true
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}:allocator_may_return_null=1
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp:print_suppressions=0}
 for t in $targets; do
   corpus=$OUT/corpus_${t#fuzz_}
   echo "fuzz: $t for ${per}s"
