@@ -108,7 +108,7 @@ static aswNum reactions(const aswModel* m, const aswGrip* g, const aswKin* k,
     for (int i = 0; i < 3; i++) {
       rhs[6 * b + i] = -F[b][i];
       rhs[6 * b + 3 + i] = -M[b][i];
-      scale = fmax(scale, fmax(fabs(F[b][i]), fabs(M[b][i])));
+      scale = aswu_max(fabs(F[b][i]), aswu_max(fabs(M[b][i]), scale));
     }
   }
   for (int i = 0; i < m->nmus; i++) {
@@ -125,7 +125,7 @@ static aswNum reactions(const aswModel* m, const aswGrip* g, const aswKin* k,
         rhs[6 * b + 3 + c] += mv[c];
       }
     }
-    scale = fmax(scale, fabs(f->mforce[i]));
+    scale = aswu_max(fabs(f->mforce[i]), scale);
   }
   aswNum PT[ASW_NQ * ASW_NEQ], Q[ASW_NQ * ASW_NQ], R[ASW_NEQ * ASW_NEQ], t[ASW_NQ], lam[ASW_NEQ];
   for (int r = 0; r < ASW_NEQ; r++) {
@@ -171,7 +171,7 @@ static aswNum reactions(const aswModel* m, const aswGrip* g, const aswKin* k,
       aswu_copy3(f->rmoment_local[j], mc);
     }
   }
-  return res / fmax(scale, 1e-300);
+  return res / aswu_max(scale, 1e-300);
 }
 
 // Bitwise equality of two cockpits, member by member (no padding compared).
@@ -354,7 +354,7 @@ static aswNum reactionsFast(const aswModel* m, const aswLoadProblem* P, const as
       aswu_add3(fm[b], fm[b], fv);
       aswu_add3(pm[b], pm[b], px);
     }
-    scale = fmax(scale, fabs(f->mforce[i]));
+    scale = aswu_max(fabs(f->mforce[i]), scale);
   }
   // Required wrench of body b about O: (F, M + r x F).
   aswNum RF[ASW_NBODY][3], RM[ASW_NBODY][3];
@@ -363,7 +363,7 @@ static aswNum reactionsFast(const aswModel* m, const aswLoadProblem* P, const as
     aswu_copy3(RF[b], P->F[b]);
     aswu_cross3(rx, k->b.pos[b], P->F[b]);
     aswu_add3(RM[b], P->M[b], rx);
-    scale = fmax(scale, fmax(aswu_norm3(P->F[b]), aswu_norm3(P->M[b])));
+    scale = aswu_max(aswu_norm3(P->F[b]), aswu_max(aswu_norm3(P->M[b]), scale));
   }
   // Moments below are about O: a force f at p has moment p x f; a moment about a joint point
   // J is converted with M_O = M_J + J x f.
@@ -462,7 +462,7 @@ static aswNum reactionsFast(const aswModel* m, const aswLoadProblem* P, const as
       aswu_copy3(f->rmoment_local[j], Mv[j]);
     }
   }
-  return sqrt(resid2) / fmax(scale, 1e-300);
+  return sqrt(resid2) / aswu_max(scale, 1e-300);
 }
 
 aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,

@@ -1,4 +1,4 @@
-// fastmath.h: sin/cos, atan2 and asin for the kinematics' inner loop (engine-internal).
+// fastmath.h: sin/cos, atan2, asin and exp for the engine's inner loops (engine-internal).
 //
 // Why by hand: one posture evaluation takes 7 atan2, 2 asin and 4 to 5 sincos, and a frame
 // takes six evaluations. glibc's correctly rounded versions spend 100 to 140 instructions a
@@ -7,10 +7,12 @@
 // versions below are the classic fdlibm kernels behind a short reduction and agree with glibc
 // to a couple of units in the last place (tests/engine/test_fastmath.c). Arguments outside
 // the range they are written for (non-finite, |x| > 1e5 for sincos, both atan2 arguments
-// zero) go to libm.
+// zero, |x| > 700 for exp) go to libm. exp serves the muscle curves (two a muscle, 48 a
+// frame), where glibc's call with its error-handling wrapper costs about 50 instructions and
+// spills the caller's floating-point registers.
 //
-// The polynomial coefficients and the splitting constants of pi/2 are those of fdlibm
-// (k_sin.c, k_cos.c, s_atan.c, e_rem_pio2.c):
+// The polynomial coefficients and the splitting constants of pi/2 and ln 2 are those of
+// fdlibm (k_sin.c, k_cos.c, s_atan.c, e_rem_pio2.c, e_exp.c):
 //   Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
 //   Developed at SunPro, a Sun Microsystems, Inc. business.
 //   Permission to use, copy, modify, and distribute this software is freely granted,
@@ -19,6 +21,8 @@
 #define ASW_FASTMATH_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 // sin and cos of r + rt, |r + rt| <= pi/4 (rt: the tail of a reduced argument).
 static inline double aswf_kernelSin(double r, double rt) {
@@ -121,6 +125,26 @@ static inline double aswf_atan2(double y, double x) {
 static inline double aswf_asin(double x) {
   if (!(fabs(x) <= 1)) return asin(x);
   return aswf_atan2(x, sqrt((1 - x) * (1 + x)));
+}
+
+// exp(x): x = k ln2 + r with |r| <= ln2 / 2 (ln2 in two parts, k ln2hi exact), exp(r) from
+// fdlibm's rational form 1 + r + r c / (2 - c), then times 2^k built from its bits (for
+// |x| <= 700 the result and 2^k are normal numbers).
+static inline double aswf_exp(double x) {
+  if (!(fabs(x) <= 700)) return exp(x);  // also NaN and infinities
+  const double invln2 = 1.44269504088896338700e+00, toint = 6755399441055744.0;
+  const double ln2hi = 6.93147180369123816490e-01, ln2lo = 1.90821492927058770002e-10;
+  const double P1 = 1.66666666666666019037e-01, P2 = -2.77777777770155933842e-03,
+               P3 = 6.61375632143793436117e-05, P4 = -1.65339022054652515390e-06,
+               P5 = 4.13813679705723846039e-08;
+  double kn = (x * invln2 + toint) - toint;
+  double hi = x - kn * ln2hi, lo = kn * ln2lo, r = hi - lo;
+  double t = r * r, c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
+  double y = 1 - ((lo - (r * c) / (2 - c)) - hi);
+  uint64_t bits = (uint64_t)((int64_t)kn + 1023) << 52;
+  double scale;
+  memcpy(&scale, &bits, sizeof(scale));
+  return y * scale;
 }
 
 #endif  // ASW_FASTMATH_H

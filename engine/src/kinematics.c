@@ -190,7 +190,7 @@ static inline aswNum atan2G(aswNum y, const aswNum gy[3], aswNum x, const aswNum
 static inline aswNum asinG(aswNum x, const aswNum gx[3], aswNum w[3]) {
   if (x > 1) x = 1;
   if (x < -1) x = -1;
-  const aswNum inv = 1 / sqrt(fmax((1 - x) * (1 + x), 1e-300));
+  const aswNum inv = 1 / sqrt(aswu_max((1 - x) * (1 + x), 1e-300));
   for (int c = 0; c < 3; c++) w[c] = gx[c] * inv;
   return aswf_asin(x);
 }
@@ -441,7 +441,7 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
         entryRate(&ex, gx, wa, wb, rel, &dx, dgx);
         if (ad->isAsin) {
           // w = g / sqrt(1 - x^2): dw = dg / sqrt(1 - x^2) + g x dx / (1 - x^2)^(3/2).
-          const aswNum c2 = fmax((1 - x) * (1 + x), 1e-300), ic = 1 / sqrt(c2);
+          const aswNum c2 = aswu_max((1 - x) * (1 + x), 1e-300), ic = 1 / sqrt(c2);
           for (int c = 0; c < 3; c++) dw[c] = (dgx[c] + gx[c] * x * dx / c2) * ic;
         } else {
           // w = (x gy - y gx) / r2: dw = (dx gy + x dgy - dy gx - y dgx - 2 w (x dx + y dy)) / r2.

@@ -20,7 +20,7 @@ typedef struct aswMusPath_ {
 static inline aswNum aswm_f1(aswNum x) {
   // exp(-40 (x - 0.95)^4 + (x - 0.95)^2); peak 1 at x = 0.95.
   aswNum d = x - 0.95, d2 = d * d;
-  return exp(-40 * d2 * d2 + d2);
+  return aswf_exp(-40 * d2 * d2 + d2);
 }
 
 static inline aswNum aswm_f2(aswNum v) {
@@ -30,7 +30,7 @@ static inline aswNum aswm_f2(aswNum v) {
   // below, continuous and non-decreasing everywhere (docs/model.md).
   if (!(v < 1)) return 1.6;
   aswNum u = 1 - v, r = 1 / (u * u);  // one division for both powers
-  aswNum f = 1.6 - 1.6 * exp((-1.1 * r + 0.1) * r);
+  aswNum f = 1.6 - 1.6 * aswf_exp((-1.1 * r + 0.1) * r);
   return f > 0 ? f : 0;
 }
 

@@ -403,7 +403,7 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
     }
     // L1 merit line search.
     aswNum lmax = 0;
-    for (int i = 0; i < ASW_NGRIP; i++) lmax = fmax(lmax, fabs(lam[i]));
+    for (int i = 0; i < ASW_NGRIP; i++) lmax = aswu_max(fabs(lam[i]), lmax);
     if (mu < 2 * lmax) mu = 2 * lmax + 1;
     aswNum c1 = norm1(e.g, ASW_NGRIP);
     aswNum phi0 = e.H + mu * c1;
@@ -528,11 +528,11 @@ static aswNum maxAbsDiff(const aswPose* a, const aswPose* b) {
   aswNum f2 = 0;
   for (int i = 0; i < 9; i++) f2 += (a->Rh[i] - b->Rh[i]) * (a->Rh[i] - b->Rh[i]);
   aswNum c = sqrt(f2) / (2 * M_SQRT2);
-  aswNum mx = 2 * asin(c < 1 ? c : 1);
-  mx = fmax(mx, fabs(a->elbow - b->elbow));
-  mx = fmax(mx, fabs(a->pronation - b->pronation));
-  mx = fmax(mx, fabs(a->wrist[0] - b->wrist[0]));
-  return fmax(mx, fabs(a->wrist[1] - b->wrist[1]));
+  aswNum mx = 2 * aswf_asin(c < 1 ? c : 1);
+  mx = aswu_max(fabs(a->elbow - b->elbow), mx);
+  mx = aswu_max(fabs(a->pronation - b->pronation), mx);
+  mx = aswu_max(fabs(a->wrist[0] - b->wrist[0]), mx);
+  return aswu_max(fabs(a->wrist[1] - b->wrist[1]), mx);
 }
 
 // Fill the frame from the evaluation e at pose p (e must be of p).
@@ -890,8 +890,8 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   // about deriv_step): central differences give K x' + G_th^T lam (hence lam'), and the second
   // derivatives (error ~h^2 from truncation, ~1e-15 / h^2 from rounding).
   aswNum xn = 0;
-  for (int i = 0; i < ASW_NDOF; i++) xn = fmax(xn, fabs(xd[i]));
-  const aswNum h = opt->deriv_step / fmax(1, xn);
+  for (int i = 0; i < ASW_NDOF; i++) xn = aswu_max(fabs(xd[i]), xn);
+  const aswNum h = opt->deriv_step / aswu_max(xn, 1);
   Eval es[2];
   aswNum Fs[2][ASW_NDOF];
   for (int q = 0; q < 2; q++) {

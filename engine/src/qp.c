@@ -78,38 +78,73 @@ static inline aswNum mind(aswNum x, aswNum y) {
   return x < y ? x : y;
 }
 
+// The reductions below over the muscles keep four partial results: a single accumulator
+// makes each entry wait for the previous addition's latency (4 cycles here), and the compiler
+// may not reassociate floating-point sums by itself.
+
 // 1 when every entry is finite: v * 0 is 0 for finite v and NaN for an infinity or a NaN, and
 // the sum keeps a NaN (two instructions an entry and no branch, instead of isfinite's test).
 static int allFinite(const aswNum* v, int n) {
-  aswNum z = 0;
-  for (int i = 0; i < n; i++)
-    z += v[i] * 0.0;
-  return z == 0;
+  aswNum z0 = 0, z1 = 0, z2 = 0, z3 = 0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    z0 += v[i] * 0.0;
+    z1 += v[i + 1] * 0.0;
+    z2 += v[i + 2] * 0.0;
+    z3 += v[i + 3] * 0.0;
+  }
+  for (; i < n; i++)
+    z0 += v[i] * 0.0;
+  return (z0 + z1) + (z2 + z3) == 0;
 }
 
 static aswNum normInf(const aswNum* v, int n) {
-  aswNum m = 0;
-  for (int i = 0; i < n; i++)
-    m = maxd(m, fabs(v[i]));
-  return m;
+  aswNum m0 = 0, m1 = 0, m2 = 0, m3 = 0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    m0 = maxd(m0, fabs(v[i]));
+    m1 = maxd(m1, fabs(v[i + 1]));
+    m2 = maxd(m2, fabs(v[i + 2]));
+    m3 = maxd(m3, fabs(v[i + 3]));
+  }
+  for (; i < n; i++)
+    m0 = maxd(m0, fabs(v[i]));
+  return maxd(maxd(m0, m1), maxd(m2, m3));
 }
 
 static aswNum dot(const aswNum* x, const aswNum* y, int n) {
-  aswNum s = 0;
-  for (int i = 0; i < n; i++)
-    s += x[i] * y[i];
-  return s;
+  aswNum s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += x[i] * y[i];
+    s1 += x[i + 1] * y[i + 1];
+    s2 += x[i + 2] * y[i + 2];
+    s3 += x[i + 3] * y[i + 3];
+  }
+  for (; i < n; i++)
+    s0 += x[i] * y[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+static aswNum absSum(const aswNum* v, int n) {
+  aswNum s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += fabs(v[i]);
+    s1 += fabs(v[i + 1]);
+    s2 += fabs(v[i + 2]);
+    s3 += fabs(v[i + 3]);
+  }
+  for (; i < n; i++)
+    s0 += fabs(v[i]);
+  return (s0 + s1) + (s2 + s3);
 }
 
 // max_j sum_i |W_ji|: the largest |(W a)_j| over 0 <= a <= 1.
 static aswNum rowAbsMax(const aswNum* W, int n, int k) {
   aswNum m = 0;
-  for (int j = 0; j < k; j++) {
-    aswNum s = 0;
-    for (int i = 0; i < n; i++)
-      s += fabs(W[j * n + i]);
-    m = maxd(m, s);
-  }
+  for (int j = 0; j < k; j++)
+    m = maxd(m, absSum(W + j * n, n));
   return m;
 }
 
@@ -690,6 +725,7 @@ typedef struct lpWork_ {
   aswNum sgn[LP_MAXM];  // artificial column i is sgn[i] e_i
   aswNum lo[LP_MAXV], up[LP_MAXV], cost[LP_MAXV], x[LP_MAXV];
   signed char stat[LP_MAXV];       // LP_BASIC, LP_AT_LO or LP_AT_UP
+  aswNum dir[LP_MAXV];             // pricing sign: +1 at upper, -1 at lower, 0 basic or fixed
   int head[LP_MAXM];               // basic column of each row
   aswNum LU[LP_MAXM * LP_MAXM];    // P B = L U of the basis matrix (unit L below the diagonal)
   aswNum invd[LP_MAXM];            // 1 / U_ii (the solves multiply)
@@ -703,6 +739,12 @@ typedef struct lpWork_ {
 static aswNum lpCol(const lpWork* w, int j, int i) {
   if (j < w->n) return w->A[i * w->n + j];
   return (j - w->n == i) ? w->sgn[i] : 0.0;
+}
+
+// Set column j's state and its pricing sign (lo and up already final).
+static void lpSetStat(lpWork* w, int j, int st) {
+  w->stat[j] = (signed char)st;
+  w->dir[j] = (w->up[j] > w->lo[j]) ? (aswNum)((st == LP_AT_UP) - (st == LP_AT_LO)) : 0.0;
 }
 
 // LU factorization with partial pivoting of the basis matrix B (B[i][r] = column head[r]).
@@ -815,7 +857,8 @@ static aswNum lpReducedCost(const lpWork* w, int j) {
   return dj;
 }
 
-// All reduced costs, 0 for the basic and the fixed columns; the structural ones row by row.
+// All reduced costs (those of the basic and the fixed columns are not used: dir is 0 there);
+// the structural ones row by row.
 static void lpReducedCosts(const lpWork* w, aswNum* d) {
   const int m = w->m, n = w->n;
   for (int j = 0; j < n; j++)
@@ -827,8 +870,6 @@ static void lpReducedCosts(const lpWork* w, aswNum* d) {
   }
   for (int i = 0; i < m; i++)
     d[n + i] = w->cost[n + i] - w->y[i] * w->sgn[i];
-  for (int j = 0; j < w->nv; j++)
-    d[j] *= (aswNum)(w->stat[j] != LP_BASIC && w->up[j] > w->lo[j]);
 }
 
 // Step at which basic row i reaches a bound when the entering column moves by +1 and the basic
@@ -912,12 +953,12 @@ static aswSolveStatus lpIterate(lpWork* w, int* iters, int maxiter, int phase1, 
     }
     // Pricing: Dantzig's largest |d_j|, or Bland's first eligible column. A column at its
     // lower bound is eligible when d_j < -tol_d, one at its upper bound when d_j > tol_d: both
-    // are v_j = (+1 at upper, -1 at lower) d_j > tol_d (d_j = 0 for the basic and the fixed
-    // columns), a test without a data-dependent branch per column.
+    // are v_j = dir_j d_j > tol_d (dir_j = 0 for the basic and the fixed columns), a test
+    // without a data-dependent branch per column.
     int q = -1;
     aswNum best = w->tol_d;
     for (int j = 0; j < w->nv; j++) {
-      const aswNum v = (aswNum)((w->stat[j] == LP_AT_UP) - (w->stat[j] == LP_AT_LO)) * d[j];
+      const aswNum v = w->dir[j] * d[j];
       if (v > best) {
         q = j;
         if (bland) break;
@@ -937,17 +978,17 @@ static aswSolveStatus lpIterate(lpWork* w, int* iters, int maxiter, int phase1, 
     if (r == -1) {
       for (int i = 0; i < w->m; i++)
         w->x[w->head[i]] -= sigma * theta * alpha[i];
-      w->stat[q] = (sigma > 0) ? LP_AT_UP : LP_AT_LO;
+      lpSetStat(w, q, (sigma > 0) ? LP_AT_UP : LP_AT_LO);
       w->x[q] = (sigma > 0) ? w->up[q] : w->lo[q];
       changed = 0;
     } else {
       int jl = w->head[r];
       int to_lo = sigma * alpha[r] > 0;
-      w->stat[jl] = to_lo ? LP_AT_LO : LP_AT_UP;
       w->x[jl] = to_lo ? w->lo[jl] : w->up[jl];
       if (phase1 && jl >= w->n) w->up[jl] = w->lo[jl] = w->x[jl] = 0;  // never re-enters
+      lpSetStat(w, jl, to_lo ? LP_AT_LO : LP_AT_UP);
       w->head[r] = q;
-      w->stat[q] = LP_BASIC;
+      lpSetStat(w, q, LP_BASIC);
       changed = 1;
     }
     // Anti-cycling: Bland's rule after a run of degenerate steps, until a step makes progress.
@@ -981,10 +1022,10 @@ static int lpDriveOut(lpWork* w) {
     }
     if (best < 0) continue;
     int ja = w->head[r];
-    w->stat[ja] = LP_AT_LO;
+    lpSetStat(w, ja, LP_AT_LO);
     w->x[ja] = 0;
     w->head[r] = best;
-    w->stat[best] = LP_BASIC;
+    lpSetStat(w, best, LP_BASIC);
     if (lpFactor(w) != 0) return -1;
   }
   return 0;
@@ -1021,7 +1062,7 @@ static int lpWarmStart(lpWork* w, const aswLpBasis* bs, const aswNum* cost) {
     const int st = bs->stat[j], atup = st == LP_AT_UP;
     const aswNum bnd[2] = {w->lo[j], w->up[j]};
     w->cost[j] = cost[j];
-    w->stat[j] = (signed char)st;
+    lpSetStat(w, j, st);
     nbasic += st == LP_BASIC;
     badup |= atup & !(w->up[j] < HUGE_VAL);
     w->x[j] = bnd[atup];
@@ -1030,6 +1071,7 @@ static int lpWarmStart(lpWork* w, const aswLpBasis* bs, const aswNum* cost) {
   for (int i = 0; i < m; i++) {
     int j = n + i;
     w->sgn[i] = 1, w->lo[j] = w->up[j] = w->x[j] = 0, w->stat[j] = LP_AT_LO, w->cost[j] = 0;
+    w->dir[j] = 0;
     int h = bs->head[i];
     if (h < 0 || h >= n || bs->stat[h] != LP_BASIC) return 0;
     w->head[i] = h;
@@ -1081,12 +1123,13 @@ static void lpSolveCore(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpB
   } else {
     // Start: every structural column at its lower bound, artificials absorb the residual.
     for (int j = 0; j < n; j++)
-      w.x[j] = l[j], w.stat[j] = LP_AT_LO, w.cost[j] = 0;
+      w.x[j] = l[j], w.cost[j] = 0, lpSetStat(&w, j, LP_AT_LO);
     for (int i = 0; i < m; i++) {
       aswNum ri = b[i] - dot(A + i * n, l, n);
       w.sgn[i] = (ri >= 0) ? 1.0 : -1.0;
       int j = n + i;
-      w.lo[j] = 0, w.up[j] = HUGE_VAL, w.x[j] = fabs(ri), w.stat[j] = LP_BASIC, w.cost[j] = 1;
+      w.lo[j] = 0, w.up[j] = HUGE_VAL, w.x[j] = fabs(ri), w.cost[j] = 1;
+      lpSetStat(&w, j, LP_BASIC);
       w.head[i] = j;
     }
     // Phase 1: minimize the sum of the artificials.
@@ -1111,6 +1154,7 @@ static void lpSolveCore(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpB
         int j = n + i;
         w.cost[j] = 0, w.lo[j] = 0, w.up[j] = 0;
         if (w.stat[j] != LP_BASIC) w.x[j] = 0, w.stat[j] = LP_AT_LO;
+        w.dir[j] = 0;  // fixed
       }
       status = lpIterate(&w, &iters, opt->maxiter, 0, 0);
     }
@@ -1270,6 +1314,47 @@ aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, aswLpBasis* ba
   return ASW_OK;
 }
 
+// aswu_capacity for a free T that enters row trow only (g_trow != 0, arguments checked).
+static aswStatus capacityOneRow(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis* basis,
+                                const aswNum* W, const aswNum* b, const aswNum* g, int trow, int n,
+                                int k, const aswQpOption* opt) {
+  aswNum Alp[QP_MAXK * QP_MAXN], cost[QP_MAXN], l[QP_MAXN], u[QP_MAXN], rhs[QP_MAXK], x[QP_MAXN];
+  int m = 0;
+  for (int j = 0; j < k; j++) {
+    if (j == trow) continue;
+    aswNum rs = rowScale(W, j, n, &b[j], 1);
+    scaleRow(Alp + m * n, W + j * n, n, rs);
+    rhs[m++] = b[j] / rs;
+  }
+  // Costs w_t / g_t scaled to |cost|_inf = 1 (the dual tolerance's scale); all zero when the
+  // activations do not move T.
+  const aswNum* wt = W + trow * n;
+  aswNum cmax = normInf(wt, n);
+  scaleRow(cost, wt, n, cmax > 0 ? (g[trow] > 0 ? cmax : -cmax) : 1.0);
+  for (int i = 0; i < n; i++)
+    l[i] = 0, u[i] = 1;
+  aswLpInfo li;
+  lpSolveCore(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, m, n, &opt->lp, 1, 1, 0);
+  *T = 0;
+  memset(a, 0, sizeof(aswNum) * (size_t)n);
+  if (li.status == ASW_SOLVE_OPTIMAL) {
+    for (int i = 0; i < n; i++)
+      a[i] = clip(x[i], 0, 1);
+    *T = (b[trow] - dot(wt, a, n)) / g[trow];
+  }
+  if (info) {
+    memset(info, 0, sizeof(*info));
+    info->status = li.status;  // never UNBOUNDED: the box bounds T
+    info->iterations = li.iterations;
+    aswNum res = 0;
+    for (int j = 0; j < k; j++) {
+      if (j != trow) res = maxd(res, fabs(dot(W + j * n, a, n) - b[j]));
+    }
+    info->residual = res;  // row trow holds by the definition of T
+  }
+  return ASW_OK;
+}
+
 aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis* basis,
                         const aswNum* W, const aswNum* b, const aswNum* g, int n, int k,
                         int T_nonneg, const aswQpOption* opt) {
@@ -1282,6 +1367,16 @@ aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis*
     aswu_qpDefaultOption(&defopt);
     opt = &defopt;
   }
+  // A free T on one row only (the steering row of the loads: g = +-e_2) is that row's slack:
+  // T = (b_t - w_t . a) / g_t, so max T is min (w_t / g_t) . a over the other rows, an LP
+  // with one row and two columns fewer.
+  int trow = -1, nnz = 0;
+  for (int j = 0; j < k; j++) {
+    if (g[j] != 0) trow = j, nnz++;
+  }
+  if (!T_nonneg && nnz == 1 && k > 1)
+    return capacityOneRow(T, a, info, basis, W, b, g, trow, n, k, opt);
+
   // (S8) columns a (n), T+ and, when T is free, T- (T = T+ - T-); rows scaled to unit size.
   const int nc = n + (T_nonneg ? 1 : 2);
   aswNum Alp[QP_MAXK * (QP_MAXN + 2)], cost[QP_MAXN + 2], l[QP_MAXN + 2], u[QP_MAXN + 2];

@@ -12,6 +12,12 @@
 #include "armsweep.h"
 #include "fastmath.h"
 
+// max(x, lo) for lo not NaN, and lo when x is NaN: fmax(lo, x) without its library call (GCC
+// calls fmax unless NaNs are ruled out, and a call spills every live floating-point register).
+static inline aswNum aswu_max(aswNum x, aswNum lo) {
+  return x > lo ? x : lo;
+}
+
 static inline void aswu_copy3(aswNum r[3], const aswNum a[3]) {
   r[0] = a[0];
   r[1] = a[1];

@@ -125,3 +125,31 @@ Test(fastmath, asin_against_libm) {
               worst, at);
   cr_assert(worst <= 2.5, "asin off by %.2f ulp at %.17g", worst, at);
 }
+
+Test(fastmath, exp_against_libm) {
+  unsigned long long rng = 0x5eedf004u;
+  double worst = 0, at = 0;
+  int n = 0;
+  for (int i = 0; i < 400000; i++) {
+    // The muscle curves' arguments (about -3 to 0.01, and far below 0 near v = 1), then the
+    // whole range the fast path takes, and its edges.
+    double x = i < 200000   ? uniform(&rng, -4, 0.1)
+               : i < 300000 ? uniform(&rng, -700, 700)
+                            : copysign(700 - pow(10, -uniform(&rng, -2, 12)), uniform(&rng, -1, 1));
+    double e = ulps(aswf_exp(x), exp(x));
+    if (e > worst) worst = e, at = x;
+    n++;
+  }
+  const double sp[] = {0.0, -0.0, 1, -1, 1e-300, -1e-300, 0.5 * M_LN2, -0.5 * M_LN2, 700, -700,
+                       709.7, -745.2, -1e8, 1e8, HUGE_VAL, -HUGE_VAL};
+  for (unsigned i = 0; i < sizeof(sp) / sizeof(sp[0]); i++) {
+    double e = ulps(aswf_exp(sp[i]), exp(sp[i]));
+    if (e > worst) worst = e, at = sp[i];
+    n++;
+  }
+  cr_assert(isnan(aswf_exp(NAN)));
+  cr_expect(aswf_exp(-1e8) == 0 && aswf_exp(-HUGE_VAL) == 0 && aswf_exp(HUGE_VAL) == HUGE_VAL);
+  cr_log_info("aswf_exp: %d arguments, largest difference from libm %.2f ulp (x = %.17g)", n,
+              worst, at);
+  cr_assert(worst <= 1.0, "exp off by %.2f ulp at %.17g", worst, at);
+}

@@ -1357,7 +1357,7 @@ Test(qp, demand_edge_cases) {
 
 Test(qp, capacity_vs_glpk) {
   Rng rng = {1414};
-  int nopt = 0, ninf = 0, nunb = 0;
+  int nopt = 0, ninf = 0, nunb = 0, none = 0;
   double dT = 0, resmax = 0;
   for (int t = 0; t < 400; t++) {
     Prob p;
@@ -1366,6 +1366,13 @@ Test(qp, capacity_vs_glpk) {
     double g[ASW_QP_MAXK];
     for (int j = 0; j < k; j++)
       p.b[j] *= 0.5, g[j] = rngRange(&rng, -5, 5);
+    if (t % 5 >= 3) {
+      // T on one row only, as in the loads (g = +-e_2): with T free, the one-row LP.
+      const int jt = (int)(rngRange(&rng, 0, k - 1e-9));
+      for (int j = 0; j < k; j++)
+        g[j] = j == jt ? g[j] : 0;
+      none += !nonneg;
+    }
     if (t % 7 == 6) {
       // No load direction: unlimited when b is reachable, infeasible when it is not.
       for (int j = 0; j < k; j++)
@@ -1410,9 +1417,9 @@ Test(qp, capacity_vs_glpk) {
   }
   report(
       "capacity: %d optimal (max rel |T - T_glpk| %.2e, max residual/scale %.2e), %d "
-      "infeasible, %d unlimited, statuses equal to GLPK's",
-      nopt, dT, resmax, ninf, nunb);
-  cr_assert(ninf > 0 && nunb > 0);
+      "infeasible, %d unlimited, %d with a free T on one row, statuses equal to GLPK's",
+      nopt, dT, resmax, ninf, nunb, none);
+  cr_assert(ninf > 0 && nunb > 0 && none > 50);
 }
 
 //------------------------------------------------------------------------------------------------
