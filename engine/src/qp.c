@@ -1314,6 +1314,32 @@ aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, aswLpBasis* ba
   return ASW_OK;
 }
 
+// Outputs of aswu_capacity from the LP's solution x: a = x[0..n) clipped to [0, 1] and T =
+// x[n] (- x[n + 1] when free) or, for the one-row LP (trow >= 0), T from row trow.
+static void capacityResult(aswNum* T, aswNum* a, aswCapacityInfo* info, const aswLpInfo* li,
+                           const aswNum* x, const aswNum* W, const aswNum* b, const aswNum* g,
+                           int n, int k, int trow, int T_nonneg) {
+  *T = 0;
+  memset(a, 0, sizeof(aswNum) * (size_t)n);
+  if (li->status == ASW_SOLVE_OPTIMAL) {
+    for (int i = 0; i < n; i++)
+      a[i] = clip(x[i], 0, 1);
+    *T = trow >= 0 ? (b[trow] - dot(W + trow * n, a, n)) / g[trow]
+                   : x[n] - (T_nonneg ? 0.0 : x[n + 1]);
+  }
+  if (!info) return;
+  memset(info, 0, sizeof(*info));
+  info->status = li->status;  // the one-row LP is never UNBOUNDED: the box bounds T
+  info->unlimited = (li->status == ASW_SOLVE_UNBOUNDED);
+  info->iterations = li->iterations;
+  aswNum res = 0;
+  for (int j = 0; j < k; j++) {
+    // Row trow holds by the definition of T.
+    if (j != trow) res = maxd(res, fabs(dot(W + j * n, a, n) + *T * g[j] - b[j]));
+  }
+  info->residual = res;
+}
+
 // aswu_capacity for a free T that enters row trow only (g_trow != 0, arguments checked).
 static aswStatus capacityOneRow(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis* basis,
                                 const aswNum* W, const aswNum* b, const aswNum* g, int trow, int n,
@@ -1335,23 +1361,7 @@ static aswStatus capacityOneRow(aswNum* T, aswNum* a, aswCapacityInfo* info, asw
     l[i] = 0, u[i] = 1;
   aswLpInfo li;
   lpSolveCore(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, m, n, &opt->lp, 1, 1, 0);
-  *T = 0;
-  memset(a, 0, sizeof(aswNum) * (size_t)n);
-  if (li.status == ASW_SOLVE_OPTIMAL) {
-    for (int i = 0; i < n; i++)
-      a[i] = clip(x[i], 0, 1);
-    *T = (b[trow] - dot(wt, a, n)) / g[trow];
-  }
-  if (info) {
-    memset(info, 0, sizeof(*info));
-    info->status = li.status;  // never UNBOUNDED: the box bounds T
-    info->iterations = li.iterations;
-    aswNum res = 0;
-    for (int j = 0; j < k; j++) {
-      if (j != trow) res = maxd(res, fabs(dot(W + j * n, a, n) - b[j]));
-    }
-    info->residual = res;  // row trow holds by the definition of T
-  }
+  capacityResult(T, a, info, &li, x, W, b, g, n, k, trow, 0);
   return ASW_OK;
 }
 
@@ -1396,23 +1406,6 @@ aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis*
   // Tolerance scales 1 as in aswu_demand: every row, its T columns and b are scaled to at most
   // 1; costs 0, -1 and 1.
   lpSolveCore(x, NULL, NULL, &li, basis, cost, Alp, rhs, l, u, k, nc, &opt->lp, 1, 1, 0);
-  *T = 0;
-  memset(a, 0, sizeof(aswNum) * (size_t)n);
-  if (li.status == ASW_SOLVE_OPTIMAL) {
-    *T = x[n] - (T_nonneg ? 0.0 : x[n + 1]);
-    for (int i = 0; i < n; i++)
-      a[i] = clip(x[i], 0, 1);
-  }
-  if (info) {
-    memset(info, 0, sizeof(*info));
-    info->status = li.status;
-    info->unlimited = (li.status == ASW_SOLVE_UNBOUNDED);
-    info->iterations = li.iterations;
-    aswNum res = 0;
-    for (int j = 0; j < k; j++) {
-      res = maxd(res, fabs(dot(W + j * n, a, n) + *T * g[j] - b[j]));
-    }
-    info->residual = res;
-  }
+  capacityResult(T, a, info, &li, x, W, b, g, n, k, -1, T_nonneg);
   return ASW_OK;
 }
