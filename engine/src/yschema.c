@@ -307,25 +307,32 @@ static int reportParseErrors(ysCtx* c) {
 }
 
 // Explicit mapping keys ("? key") are screened out before libfyaml sees the text: armsweep's
-// files never need them, and libfyaml 0.7.12 (Debian 12) frees a saved simple key twice when an
-// explicit key's line holds a tab after a ':' ("? g:<TAB>:" crashes fy_parser_destroy). The scan
-// is written here because no parser can be asked without running the faulty one: it skips
-// comments, quoted scalars and block-scalar bodies, and treats any other '?' followed by a blank
-// or the end of a line as the indicator. A plain scalar holding " ? " is refused too; the message
-// says to quote it.
+// files never need them, and libfyaml 0.7.12 (Debian 12) frees a saved simple key twice on some
+// explicit keys with tabs ("? g:<TAB>:" crashes fy_parser_destroy; found by the fuzzer). No
+// parser can be asked without running the faulty one, so this is a small scan of its own. It
+// follows where a node may start (the start of a line, after "- ", ": ", an anchor or a tag, and
+// in flow collections after '[', '{' and ','), skips comments, quoted scalars and block-scalar
+// bodies, and refuses a '?' that starts a node and is followed by a blank or the end of a line.
+// A '?' inside a plain scalar ("is it ok ? yes") is not an indicator and passes.
 static bool isBlank(unsigned char ch) {
   return ch == ' ' || ch == '\t';
+}
+
+static bool isBreakOrEnd(const unsigned char* s, size_t i, size_t n) {
+  return i >= n || s[i] == '\n' || s[i] == '\r';
 }
 
 static bool screenExplicitKeys(ysCtx* c, const unsigned char* s, size_t n) {
   int line = 1, col = 1;
   size_t i = 0;
   char quote = 0;             // inside a quoted scalar: its quote character
-  bool lineStart = true;      // only blanks (and "- ", "? ", ": " indicators) so far on this line
-  int nodeCol = 0;            // column (0-based) of the current line's first node, past "- "/": "
+  int flow = 0;               // depth of flow collections
+  bool atNode = true;         // a node may start here
+  bool lineStart = true;      // only indentation and "- " indicators so far on this line
+  int nodeCol = 0;            // column (0-based) of the current line's first node
   int indent = 0;             // leading spaces of the current line
   int blockAbove = -1;        // in a block scalar's body: lines indented deeper than this column
-  bool blockPending = false;  // a block scalar indicator was seen on this line
+  bool blockPending = false;  // a block scalar header ends this line
   while (i < n) {
     unsigned char ch = s[i];
     if (col == 1 && !quote && blockAbove >= 0) {
@@ -334,8 +341,7 @@ static bool screenExplicitKeys(ysCtx* c, const unsigned char* s, size_t n) {
       int ind = 0;
       while (j < n && s[j] == ' ')
         j++, ind++;
-      bool empty = j >= n || s[j] == '\n' || s[j] == '\r';
-      if (empty || ind > blockAbove) {
+      if (isBreakOrEnd(s, j, n) || ind > blockAbove) {
         while (i < n && s[i] != '\n')
           i++;
         if (i < n) i++;
@@ -344,6 +350,7 @@ static bool screenExplicitKeys(ysCtx* c, const unsigned char* s, size_t n) {
       }
       blockAbove = -1;
     }
+    const bool blankAfter = i + 1 >= n || isBlank(s[i + 1]) || isBreakOrEnd(s, i + 1, n);
     if (quote) {
       if (quote == '"' && ch == '\\' && i + 1 < n && s[i + 1] != '\n') {
         i += 2;
@@ -358,38 +365,54 @@ static bool screenExplicitKeys(ysCtx* c, const unsigned char* s, size_t n) {
         }
         quote = 0;
       }
-    } else if (ch == '#' && (lineStart || (i > 0 && isBlank(s[i - 1])))) {
+    } else if (ch == '\n' || ch == '\r' || isBlank(ch)) {
+      // Blanks keep the state; line breaks are handled below.
+    } else if (ch == '#' && (col == 1 || isBlank(s[i - 1]))) {
       while (i < n && s[i] != '\n')
         i++;
       continue;
-    } else if ((ch == '\'' || ch == '"') &&
-               (lineStart || (i > 0 && (isBlank(s[i - 1]) || strchr("[{,", s[i - 1]))))) {
-      quote = (char)ch;
-    } else if (ch == '?' && (lineStart || isBlank(s[i - 1]) || strchr("[{,", s[i - 1])) &&
-               (i + 1 >= n || isBlank(s[i + 1]) || s[i + 1] == '\n' || s[i + 1] == '\r')) {
-      ys_reportAt(c, ASW_ERR_PARSE, line, col,
-                  "'?' followed by a blank starts an explicit mapping key, which armsweep files "
-                  "do not use: write 'key: value' (quote the text if the '?' belongs to a value)");
-      return false;
-    } else if ((ch == '|' || ch == '>') && (lineStart || isBlank(s[i - 1]))) {
-      // A block scalar indicator: '|' or '>', chomping/indentation indicators, then only
-      // blanks or a comment up to the end of the line.
-      size_t j = i + 1;
-      while (j < n && (s[j] == '-' || s[j] == '+' || (s[j] >= '0' && s[j] <= '9')))
-        j++;
-      while (j < n && isBlank(s[j]))
-        j++;
-      if (j >= n || s[j] == '\n' || s[j] == '\r' || (s[j] == '#' && isBlank(s[j - 1]))) {
-        blockPending = true;
-        if (lineStart) nodeCol = indent;  // "- |": the body is indented beyond the '-'
+    } else if (atNode) {
+      if (ch == '?' && blankAfter) {
+        ys_reportAt(c, ASW_ERR_PARSE, line, col,
+                    "explicit mapping keys ('? key') are not supported: write 'key: value'");
+        return false;
+      } else if (ch == '-' && blankAfter) {
+        // A sequence entry: its node follows.
+      } else if (ch == '\'' || ch == '"') {
+        quote = (char)ch;
+        atNode = false;
+      } else if (ch == '[' || ch == '{') {
+        flow++;
+      } else if (ch == '&' || ch == '!') {
+        // An anchor or a tag: the node follows it.
+        while (i + 1 < n && !isBlank(s[i + 1]) && !isBreakOrEnd(s, i + 1, n))
+          i++, col++;
+      } else if ((ch == '|' || ch == '>') && flow == 0) {
+        // A block scalar header: indicators, then blanks or a comment to the end of the line.
+        size_t j = i + 1;
+        while (j < n && (s[j] == '-' || s[j] == '+' || (s[j] >= '0' && s[j] <= '9')))
+          j++;
+        while (j < n && isBlank(s[j]))
+          j++;
+        if (isBreakOrEnd(s, j, n) || (s[j] == '#' && isBlank(s[j - 1]))) {
+          blockPending = true;
+          if (lineStart) nodeCol = indent;  // "- |": the body is indented beyond the '-'
+        }
+        atNode = false;
+      } else {
+        atNode = false;  // a plain scalar, an alias or a flow indicator
+        if (flow > 0 && (ch == ']' || ch == '}')) flow--;
       }
+    } else if (ch == ':' && (blankAfter || (flow > 0 && i + 1 < n && strchr(",[]{}", s[i + 1])))) {
+      atNode = true;
+    } else if (flow > 0 && ch == ',') {
+      atNode = true;
+    } else if (flow > 0 && (ch == ']' || ch == '}')) {
+      flow--;
     }
-    if (lineStart && !isBlank(ch) && ch != '\n' && !blockPending) {
-      bool indicator = (ch == '-' || ch == ':') && (i + 1 >= n || isBlank(s[i + 1]));
-      if (!indicator) {
-        lineStart = false;
-        nodeCol = col - 1;
-      }
+    if (lineStart && !quote && !isBlank(ch) && ch != '\n' && !(ch == '-' && blankAfter)) {
+      lineStart = false;
+      if (!blockPending) nodeCol = col - 1;
     }
     if (ch == ' ' && lineStart && col - 1 == indent) indent++;
     if (ch == '\n') {
@@ -397,6 +420,7 @@ static bool screenExplicitKeys(ysCtx* c, const unsigned char* s, size_t n) {
       col = 1;
       indent = 0;
       lineStart = true;
+      if (!quote) atNode = true;
       if (blockPending && !quote) blockAbove = nodeCol;
       blockPending = false;
     } else if ((ch & 0xC0) != 0x80) {

@@ -1074,19 +1074,22 @@ Test(model, yschema_numbers_and_helpers) {
 
 // Explicit keys are refused before libfyaml parses (yschema.c: libfyaml 0.7.12 frees a saved key
 // twice on "? g:<TAB>:"), at the '?' and with the fix in the message; a '?' inside comments,
-// quoted scalars, block-scalar bodies or words is not an indicator and passes.
+// quoted scalars, block-scalar bodies or plain scalars is not an indicator and passes.
 Test(model, yschema_screens_explicit_keys) {
   static const struct {
     const char* text;
     const char* where;  // NULL: must parse
   } kCases[] = {
-      {"? g:\t:", "t.yaml:1:1: error: '?' followed by a blank"},
+      {"? g:\t:", "t.yaml:1:1: error: explicit mapping keys ('? key') are not supported"},
       {"# Three cases\n? - n: a\nn: t\n", "t.yaml:2:1: error:"},
       {"a:\n  ? g:\t:\n", "t.yaml:2:3: error:"},
       {"a: [x, ? y]\n", "t.yaml:1:8: error:"},
+      {"a: {p: 1, ? q}\n", "t.yaml:1:11: error:"},
       {"a: 1\n- ?\n", "t.yaml:2:3: error:"},
-      {"a: is it ok ? yes\n", "t.yaml:1:13: error: "},
-      {"a: 'x ? y'\nb: \"p ? \\\" ? q\"\nc: it's ? \n", "t.yaml:3:9: error:"},
+      {"a: &x ? b\n", "t.yaml:1:7: error:"},
+      {"_ \"1:\n\n? -ss:\n", "t.yaml:3:1: error:"},  // the '"' is inside a plain scalar
+      {"a: 'x ? y'\nb: \"p ? \\\" ? q\"\n? c\n", "t.yaml:3:1: error:"},
+      {"a: is it ok ? yes\nc: it's ? so\nd:\n  - x ? y\ne: [p ? q, r]\n", NULL},
       {"a: 'x ? y'  # a comment ? here\nb: \"p ? \\\" ? q\"\nc: what? yes\nd: ok?\n", NULL},
       {"d: >-\n  line one ? two\n\n  ? three\ne: |2\n   ? four\nf:\n  - |\n    ? five\n  - x\n",
        NULL},
