@@ -815,14 +815,32 @@ aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
 // Derivatives of g and G with respect to theta at a fixed posture, from the rate of the grip
 // target (the kinematics do not move): rows 0-2 are P - point, rows 3-4 are linear in the
 // target's tangent and t2, whose rates aswk_grip then takes in their place.
+// *dt: the target's rates (asw_gripRate).
 static void gripTheta(const Eval* e, const aswCockpit* c, const Target* tg, aswNum theta,
-                      aswNum gth[ASW_NGRIP], aswNum Gth[ASW_NGRIP * ASW_NDOF]) {
-  Target dt;
-  asw_gripRate(c, theta, &dt);
-  memcpy(dt.hand_axis, tg->hand_axis, sizeof(dt.hand_axis));  // the hand's own axis: fixed
-  aswk_grip(&e->k, &dt, gth, Gth);
-  for (int i = 0; i < 3; i++) gth[i] = -dt.point[i];
+                      aswNum gth[ASW_NGRIP], aswNum Gth[ASW_NGRIP * ASW_NDOF], Target* dt) {
+  asw_gripRate(c, theta, dt);
+  memcpy(dt->hand_axis, tg->hand_axis, sizeof(dt->hand_axis));  // the hand's own axis: fixed
+  aswk_grip(&e->k, dt, gth, Gth);
+  for (int i = 0; i < 3; i++) gth[i] = -dt->point[i];
   memset(Gth, 0, sizeof(aswNum) * 3 * ASW_NDOF);
+}
+
+// The grip target at theta + s from the one at theta and its rates: the knob turns by s about
+// the wheel axis, so with e_r = -dt.tangent, e_t = tangent and dt.point = r e_t,
+//   point(s) = point + sin s dt.point + (1 - cos s) r dt.tangent,
+//   tangent(s) = cos s tangent + sin s dt.tangent, t2 likewise (t2 = axis x tangent).
+// Two products a component instead of asw_grip's trigonometry.
+static void turnTarget(const aswCockpit* c, const Target* tg, const Target* dt, aswNum s,
+                       Target* ts) {
+  aswNum ss, cs;
+  aswf_sincos(s, &ss, &cs);
+  const aswNum rr = c->radius + c->knob_offset, vc = 1 - cs;
+  *ts = *tg;
+  for (int i = 0; i < 3; i++) {
+    ts->point[i] = tg->point[i] + (ss * dt->point[i] + vc * rr * dt->tangent[i]);
+    ts->tangent[i] = cs * tg->tangent[i] + ss * dt->tangent[i];
+    ts->t2[i] = cs * tg->t2[i] + ss * dt->t2[i];
+  }
 }
 
 // First and second theta-derivatives of the posture at the converged pose p (evaluation e0),
@@ -873,7 +891,8 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
 
   // Tangent: G x' = -g_th; Z^T (K x' + G_th^T lam) = 0.
   aswNum gth[ASW_NGRIP], Gth[ASW_NGRIP * ASW_NDOF], py[ASW_NDOF], xd[ASW_NDOF], cz[2];
-  gripTheta(e0, c, tg, theta, gth, Gth);
+  Target dtg;
+  gripTheta(e0, c, tg, theta, gth, Gth, &dtg);
   aswn_rangeStep(&ns, gth, py);
   for (int r = 0; r < 2; r++) {
     aswNum s = 0;
@@ -901,7 +920,7 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
     for (int i = 0; i < ASW_NDOF; i++) dx[i] = s * xd[i];
     aswk_step(&ps, dx);
     Target ts;
-    makeTarget(c, theta + s, &ts);
+    turnTarget(c, tg, &dtg, s, &ts);
     evaluate(m, &ts, &ps, &es[q], 1);
     (*evals)++;
     lagGrad(&es[q], lam, Fs[q]);
