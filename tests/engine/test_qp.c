@@ -1043,7 +1043,7 @@ static void perturbLp(Rng* r, Lp* lp, double* x0, double eps) {
 
 Test(qp, lp_warm_start, .timeout = 300) {
   Rng rng = {2718};
-  int nsolve = 0, nwarm = 0, itw = 0, itc = 0;
+  int nsolve = 0, nwarm = 0, itw = 0, itc = 0, nsmall = 0, nfast = 0;
   double dobj = 0, kkt = 0;
   for (int t = 0; t < 150; t++) {
     Lp lp;
@@ -1083,6 +1083,10 @@ Test(qp, lp_warm_start, .timeout = 300) {
         nwarm += iw.warm;
         itw += iw.iterations;
         itc += ic.iterations;
+        // Up to 3 rows a kept basis that is still optimal is confirmed without a pivot by the
+        // written-out check (lpWarmOptimal); its x and y went through the KKT test above.
+        nsmall += lp.m <= 3;
+        nfast += lp.m <= 3 && iw.warm && iw.iterations == 0;
       }
       perturbLp(&rng, &lp, x0, eps);
     }
@@ -1103,8 +1107,10 @@ Test(qp, lp_warm_start, .timeout = 300) {
   report(
       "lp warm start: %d re-solves of perturbed LPs, %d from the previous basis; objective "
       "equal to the cold solve's to %.2e, KKT/gap %.2e; iterations %.2f warm vs %.2f cold on "
-      "average",
-      nsolve, nwarm, dobj, kkt, (double)itw / nsolve, (double)itc / nsolve);
+      "average; %d of %d re-solves with at most 3 rows confirmed the kept basis without a pivot",
+      nsolve, nwarm, dobj, kkt, (double)itw / nsolve, (double)itc / nsolve, nfast, nsmall);
+  cr_assert(nfast >= nsmall / 4, "the kept basis was confirmed only %d times of %d", nfast,
+            nsmall);
   cr_assert(nwarm >= nsolve / 2, "the warm start was taken only %d times of %d", nwarm, nsolve);
   cr_assert(itw < itc, "warm starts saved no iterations (%d vs %d)", itw, itc);
 }
