@@ -1120,7 +1120,9 @@ static int lpWarmOptimal(aswNum* x, aswNum* y, const aswLpBasis* bs, const aswNu
   int nbasic = 0;
   for (int j = 0; j < n; j++) {
     const int st = bs->stat[j];
-    if (st == LP_AT_UP && !(u[j] < HUGE_VAL)) return 0;
+    if ((st != LP_BASIC && st != LP_AT_LO && st != LP_AT_UP) ||
+        (st == LP_AT_UP && !(u[j] < HUGE_VAL)))
+      return 0;
     nbasic += st == LP_BASIC;
     x[j] = st == LP_AT_UP ? u[j] : (st == LP_AT_LO ? l[j] : 0.0);
   }
