@@ -549,9 +549,13 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
     case ASW_CRIT_POLY:
       aswu_qpSolvePow(a, d->qp_nu, &qi, Wt, bt, 1, o->poly_p, n, nrow, &qo);
       break;
-    default:
-      aswu_qpSolve(a, d->qp_nu, &qi, Wt, bt, 1, n, nrow, &qo);
+    default: {
+      // The demand LP has shown that activations in [0, 1] exist: no certificate tests.
+      aswQpOption qf = qo;
+      qf.known_feasible = di.status == ASW_SOLVE_OPTIMAL && f->demand <= 1;
+      aswu_qpSolve(a, d->qp_nu, &qi, Wt, bt, 1, n, nrow, &qf);
       break;
+    }
   }
   if (o->criterion != ASW_CRIT_MINMAX && qi.status != ASW_SOLVE_OPTIMAL) {
     // No activations in [0, 1] balance the load (or the solve failed): report the demand's

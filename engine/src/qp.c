@@ -57,6 +57,7 @@ void aswu_qpDefaultOption(aswQpOption* opt) {
   opt->infeas_tol = 1e-9;
   opt->armijo = 1e-4;
   opt->maxiter = 100;
+  opt->known_feasible = 0;
   opt->paper_eps = 0.01;
   opt->paper_box_tol = 0;
   opt->paper_maxiter = 10000;
@@ -426,7 +427,7 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
       break;
     }
     if (it >= opt->maxiter) break;
-    if (certifies(ray, y, z, W, b, c, n, k, opt->infeas_tol)) {
+    if (!opt->known_feasible && certifies(ray, y, z, W, b, c, n, k, opt->infeas_tol)) {
       status = ASW_SOLVE_INFEASIBLE, has_ray = 1;
       break;
     }
@@ -438,7 +439,7 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
     const aswNum rho = dot(g, d, k);
     mulWT(s, W, d, n, k);
     // (S5) a direction along which the dual grows without bound proves infeasibility.
-    if (certifies(ray, d, s, W, b, c, n, k, opt->infeas_tol)) {
+    if (!opt->known_feasible && certifies(ray, d, s, W, b, c, n, k, opt->infeas_tol)) {
       status = ASW_SOLVE_INFEASIBLE, has_ray = 1;
       break;
     }
@@ -589,7 +590,7 @@ aswStatus aswu_qpSolvePow(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* 
       break;
     }
     if (it >= opt->maxiter) break;
-    if (certifies(ray, y, z, W, b, c, n, k, opt->infeas_tol)) {
+    if (!opt->known_feasible && certifies(ray, y, z, W, b, c, n, k, opt->infeas_tol)) {
       status = ASW_SOLVE_INFEASIBLE, has_ray = 1;
       break;
     }
@@ -600,7 +601,7 @@ aswStatus aswu_qpSolvePow(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* 
     newtonDirection(d, H, g, opt->reg, k);
     const aswNum rho = dot(g, d, k);
     mulWT(s, W, d, n, k);
-    if (certifies(ray, d, s, W, b, c, n, k, opt->infeas_tol)) {
+    if (!opt->known_feasible && certifies(ray, d, s, W, b, c, n, k, opt->infeas_tol)) {
       status = ASW_SOLVE_INFEASIBLE, has_ray = 1;
       break;
     }

@@ -76,6 +76,9 @@ typedef struct aswQpOption_ {
   aswNum infeas_tol;  // certificate margin, relative to |b|.|y| + c sum_i |w_i|.|y| (1e-9)
   aswNum armijo;      // sufficient-ascent constant for the unit Newton step (1e-4)
   int maxiter;        // Newton iterations (100)
+  int known_feasible; // 1: some 0 <= a <= c solves W a = b (the caller knows it, e.g. from
+                      // aswu_demand's s* <= 1), so no infeasibility certificate is tested;
+                      // an infeasible problem then ends STALLED or MAXITER, never OPTIMAL (0)
   // The paper's iterative scheme (aswu_qpSolvePaper).
   aswNum paper_eps;      // shift of out-of-range activations per iteration, Eq. 18 [-] (0.01)
   aswNum paper_box_tol;  // bound violation accepted by the stop test [-] (0)

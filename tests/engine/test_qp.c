@@ -635,6 +635,46 @@ Test(qp, qp_infeasible_certified) {
       count, maxit, minmargin);
 }
 
+// known_feasible skips only the certificate tests: on feasible problems the same iterates
+// bit for bit; on an infeasible one (a caller's mistake) it runs to maxiter with finite outputs
+// in the bounds.
+Test(qp, qp_known_feasible) {
+  Rng rng = {5151};
+  aswQpOption o1, o2;
+  aswu_qpDefaultOption(&o1);
+  o2 = o1;
+  o2.known_feasible = 1;
+  int same = 0;
+  for (int t = 0; t < 200; t++) {
+    Prob p;
+    genProblem(&rng, &p, 24, 2 + t % 3, 1.0);
+    double a1[ASW_QP_MAXN], a2[ASW_QP_MAXN], nu1[ASW_QP_MAXK] = {0}, nu2[ASW_QP_MAXK] = {0};
+    aswQpInfo i1, i2;
+    cr_assert_eq(aswu_qpSolve(a1, nu1, &i1, p.W, p.b, p.c, p.n, p.k, &o1), ASW_OK);
+    cr_assert_eq(aswu_qpSolve(a2, nu2, &i2, p.W, p.b, p.c, p.n, p.k, &o2), ASW_OK);
+    cr_assert_eq(i1.status, ASW_SOLVE_OPTIMAL);
+    cr_assert_eq(i2.status, ASW_SOLVE_OPTIMAL);
+    cr_assert_eq(i1.iterations, i2.iterations);
+    cr_assert(memcmp(a1, a2, sizeof(double) * (size_t)p.n) == 0, "problem %d differs", t);
+    same++;
+  }
+  Prob p;
+  genProblem(&rng, &p, 24, 3, 1.0);
+  for (int j = 0; j < p.k; j++)
+    p.b[j] *= 50;  // far outside what activations up to 1 can balance
+  double a[ASW_QP_MAXN], nu[ASW_QP_MAXK] = {0};
+  aswQpInfo info;
+  cr_assert_eq(aswu_qpSolve(a, nu, &info, p.W, p.b, p.c, p.n, p.k, &o2), ASW_OK);
+  cr_assert(info.status != ASW_SOLVE_OPTIMAL && info.status != ASW_SOLVE_INFEASIBLE,
+            "status %s", aswu_solveStatusName(info.status));
+  cr_assert(allFiniteT(a, p.n) && allFiniteT(nu, p.k) && isfinite(info.residual));
+  for (int i = 0; i < p.n; i++)
+    cr_assert(a[i] >= 0 && a[i] <= p.c);
+  report("qp known_feasible: %d feasible problems solved identically; an infeasible one ends %s "
+         "after %d iterations with finite outputs",
+         same, aswu_solveStatusName(info.status), info.iterations);
+}
+
 // b = s W a_true for s in {1.5, 3, 10}: GLPK decides feasibility; the QP must agree.
 Test(qp, qp_scaled_b_agrees_with_glpk) {
   Rng rng = {99};
