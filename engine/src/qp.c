@@ -307,8 +307,27 @@ static void newtonDirection(aswNum* d, const aswNum* H, const aswNum* g, aswNum 
     tr += H[j * k + j];
   memcpy(d, g, sizeof(aswNum) * (size_t)k);
   if (!(tr > 0) || !isfinite(tr)) return;
-  if (cholShift(L, H, reg * tr / k, k) != 0) return;
-  cholSolveInPlace(L, d, k);
+  const aswNum mu = reg * tr / k;
+  if (k == 3) {
+    // The loads' case, written out (the loops above cost ten times these flops at k = 3).
+    const aswNum s00 = H[0] + mu;
+    if (!(s00 > 0) || !isfinite(s00)) return;
+    const aswNum l00 = sqrt(s00), i00 = 1 / l00, l10 = H[3] * i00, l20 = H[6] * i00;
+    const aswNum s11 = H[4] + mu - l10 * l10;
+    if (!(s11 > 0) || !isfinite(s11)) return;
+    const aswNum l11 = sqrt(s11), i11 = 1 / l11, l21 = (H[7] - l20 * l10) * i11;
+    const aswNum s22 = H[8] + mu - l20 * l20 - l21 * l21;
+    if (!(s22 > 0) || !isfinite(s22)) return;
+    const aswNum i22 = 1 / sqrt(s22);
+    const aswNum y0 = g[0] * i00, y1 = (g[1] - l10 * y0) * i11,
+                 y2 = (g[2] - l20 * y0 - l21 * y1) * i22;
+    d[2] = y2 * i22;
+    d[1] = (y1 - l21 * d[2]) * i11;
+    d[0] = (y0 - l10 * d[1] - l20 * d[2]) * i00;
+  } else {
+    if (cholShift(L, H, mu, k) != 0) return;
+    cholSolveInPlace(L, d, k);
+  }
   if (!(dot(d, g, k) > 0) || !allFinite(d, k)) memcpy(d, g, sizeof(aswNum) * (size_t)k);
 }
 
