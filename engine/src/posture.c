@@ -926,17 +926,18 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
     lagGrad(&es[q], lam, Fs[q]);
   }
   aswNum D1[ASW_NDOF], lamd[ASW_NGRIP], Psi2[ASW_NDOF], g2[ASW_NGRIP];
-  for (int i = 0; i < ASW_NDOF; i++) D1[i] = (Fs[0][i] - Fs[1][i]) / (2 * h);
+  const aswNum i2h = 0.5 / h, ih2 = 1 / (h * h);  // one division each, not one an entry
+  for (int i = 0; i < ASW_NDOF; i++) D1[i] = (Fs[0][i] - Fs[1][i]) * i2h;
   // G_B^T lam' = -(K x' + G_th^T lam)_B: aswn_multipliers solves G_B^T l = -v_B.
   aswn_multipliers(&ns, D1, lamd);
   for (int i = 0; i < ASW_NDOF; i++) {
-    aswNum gd = 0;  // (dG/ds)^T lam' along the line
+    aswNum gd = 0;  // (dG/ds)^T lam' along the line, times 2 h
     for (int k = 0; k < ASW_NGRIP; k++) {
-      gd += (es[0].G[k * ASW_NDOF + i] - es[1].G[k * ASW_NDOF + i]) / (2 * h) * lamd[k];
+      gd += (es[0].G[k * ASW_NDOF + i] - es[1].G[k * ASW_NDOF + i]) * lamd[k];
     }
-    Psi2[i] = (Fs[0][i] + Fs[1][i] - 2 * F0[i]) / (h * h) + 2 * gd;
+    Psi2[i] = (Fs[0][i] + Fs[1][i] - 2 * F0[i]) * ih2 + 2 * i2h * gd;
   }
-  for (int k = 0; k < ASW_NGRIP; k++) g2[k] = (es[0].g[k] + es[1].g[k] - 2 * e0->g[k]) / (h * h);
+  for (int k = 0; k < ASW_NGRIP; k++) g2[k] = (es[0].g[k] + es[1].g[k] - 2 * e0->g[k]) * ih2;
   aswNum p2[ASW_NDOF], xdd[ASW_NDOF];
   aswn_rangeStep(&ns, g2, p2);
   for (int r = 0; r < 2; r++) {
@@ -963,7 +964,6 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   aswNum Ja[ASW_NBODY][3], Jdw[ASW_NBODY][3];
   aswk_bodyRates(&e0->k, xd, W, V);
   aswk_bodyRates(&e0->k, xdd, Jdw, Ja);
-  const aswNum ih2 = 1 / (h * h);
   for (int k = 0; k < ASW_NBODY; k++) {
     aswNum w[2][3], Rrel[9];
     for (int q = 0; q < 2; q++) {
