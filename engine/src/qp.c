@@ -1136,20 +1136,26 @@ static int lpWarmOptimal(aswNum* x, aswNum* y, const aswLpBasis* bs, const aswNu
   for (int r = 0; r < m; r++) {
     if (head[r] < 0 || head[r] >= n || bs->stat[head[r]] != LP_BASIC) return 0;
   }
-  // Nonbasic values at their bounds (basic ones 0 for the residual below).
+  // Rows 1 and 2 read row 0 again, with a zero factor, when m < 3: one pass over the columns.
+  const aswNum* A0 = A;
+  const aswNum* A1 = m > 1 ? A + n : A;
+  const aswNum* A2 = m > 2 ? A + 2 * n : A;
+  // Nonbasic values at their bounds (basic ones 0), and r = b - A x over them.
   int nbasic = 0;
+  aswNum r0 = 0, r1 = 0, r2 = 0;
   for (int j = 0; j < n; j++) {
     const int st = bs->stat[j];
     if ((st != LP_BASIC && st != LP_AT_LO && st != LP_AT_UP) ||
         (st == LP_AT_UP && !(u[j] < HUGE_VAL)))
       return 0;
     nbasic += st == LP_BASIC;
-    x[j] = st == LP_AT_UP ? u[j] : (st == LP_AT_LO ? l[j] : 0.0);
+    const aswNum xj = st == LP_AT_UP ? u[j] : (st == LP_AT_LO ? l[j] : 0.0);
+    x[j] = xj;
+    r0 += A0[j] * xj, r1 += A1[j] * xj, r2 += A2[j] * xj;
   }
   if (nbasic != m) return 0;
-  aswNum r[3], B[9], Bi[9], cb[3];
+  aswNum r[3] = {b[0] - r0, m > 1 ? b[1] - r1 : 0, m > 2 ? b[2] - r2 : 0}, B[9], Bi[9], cb[3];
   for (int i = 0; i < m; i++) {
-    r[i] = b[i] - dot(A + i * n, x, n);
     for (int c = 0; c < m; c++)
       B[i * 3 + c] = A[i * n + head[c]];
   }
@@ -1182,6 +1188,7 @@ static int lpWarmOptimal(aswNum* x, aswNum* y, const aswLpBasis* bs, const aswNu
     Bi[8] = (B[0] * B[4] - B[1] * B[3]) * id;
   }
   if (!(fabs(det) >= 1e-8 * cn)) return 0;  // also NaN
+  aswNum yv[3] = {0, 0, 0};
   for (int c = 0; c < m; c++) {
     aswNum xb = 0, yc = 0;
     for (int i = 0; i < m; i++)
@@ -1189,16 +1196,14 @@ static int lpWarmOptimal(aswNum* x, aswNum* y, const aswLpBasis* bs, const aswNu
     const int j = head[c];
     if (!(xb >= l[j] - tol_p && xb <= u[j] + tol_p)) return 0;
     x[j] = xb;
-    y[c] = yc;
+    y[c] = yv[c] = yc;
   }
   // Reduced costs d = cost - A^T y: at a lower bound d >= -tol_d, at an upper one d <= tol_d
   // (fixed columns may have either sign).
   for (int j = 0; j < n; j++) {
     const int st = bs->stat[j];
     if (st == LP_BASIC || !(u[j] > l[j])) continue;
-    aswNum d = cost[j];
-    for (int i = 0; i < m; i++)
-      d -= y[i] * A[i * n + j];
+    const aswNum d = cost[j] - (yv[0] * A0[j] + yv[1] * A1[j] + yv[2] * A2[j]);
     if (st == LP_AT_LO ? d < -tol_d : d > tol_d) return 0;
   }
   return 1;
