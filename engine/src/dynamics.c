@@ -499,6 +499,9 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
   aswQpOption qo;
   aswu_qpDefaultOption(&qo);
   qo.paper_eps = o->paper_eps;
+  // One finiteness scan of W, b and the capacity row for all the solvers below (each would
+  // otherwise repeat it).
+  qo.input_finite = aswu_allFinite(Wt, 3 * n) && aswu_allFinite(bt, 3) && isfinite(P->yr);
   aswNum a[ASW_MAXMUS] = {0};
   aswQpInfo qi;
   memset(&qi, 0, sizeof(qi));

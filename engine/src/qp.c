@@ -58,6 +58,7 @@ void aswu_qpDefaultOption(aswQpOption* opt) {
   opt->armijo = 1e-4;
   opt->maxiter = 100;
   opt->known_feasible = 0;
+  opt->input_finite = 0;
   opt->paper_eps = 0.01;
   opt->paper_box_tol = 0;
   opt->paper_maxiter = 10000;
@@ -82,22 +83,6 @@ static inline aswNum mind(aswNum x, aswNum y) {
 // The reductions below over the muscles keep four partial results: a single accumulator
 // makes each entry wait for the previous addition's latency (4 cycles here), and the compiler
 // may not reassociate floating-point sums by itself.
-
-// 1 when every entry is finite: v * 0 is 0 for finite v and NaN for an infinity or a NaN, and
-// the sum keeps a NaN (two instructions an entry and no branch, instead of isfinite's test).
-static int allFinite(const aswNum* v, int n) {
-  aswNum z0 = 0, z1 = 0, z2 = 0, z3 = 0;
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    z0 += v[i] * 0.0;
-    z1 += v[i + 1] * 0.0;
-    z2 += v[i + 2] * 0.0;
-    z3 += v[i + 3] * 0.0;
-  }
-  for (; i < n; i++)
-    z0 += v[i] * 0.0;
-  return (z0 + z1) + (z2 + z3) == 0;
-}
 
 static aswNum normInf(const aswNum* v, int n) {
   aswNum m0 = 0, m1 = 0, m2 = 0, m3 = 0;
@@ -230,11 +215,14 @@ static int certifies(aswNum* ray, const aswNum* y, const aswNum* s, const aswNum
 }
 
 // Checks shared by the entry points. Returns ASW_OK or the API error.
-static aswStatus checkProblem(const aswNum* W, const aswNum* b, aswNum c, int n, int k) {
+// opt->input_finite (opt nullable) vouches for the finiteness of W and b.
+static aswStatus checkProblem(const aswNum* W, const aswNum* b, aswNum c, int n, int k,
+                              const aswQpOption* opt) {
   if (!W || !b) return ASW_ERR_INVALID;
   if (n < 1 || n > QP_MAXN || k < 1 || k > QP_MAXK) return ASW_ERR_RANGE;
   if (!(c > 0) || !isfinite(c)) return ASW_ERR_RANGE;
-  if (!allFinite(W, n * k) || !allFinite(b, k)) return ASW_ERR_INVALID;
+  if (opt && opt->input_finite) return ASW_OK;
+  if (!aswu_allFinite(W, n * k) || !aswu_allFinite(b, k)) return ASW_ERR_INVALID;
   return ASW_OK;
 }
 
@@ -328,7 +316,7 @@ static void newtonDirection(aswNum* d, const aswNum* H, const aswNum* g, aswNum 
     if (cholShift(L, H, mu, k) != 0) return;
     cholSolveInPlace(L, d, k);
   }
-  if (!(dot(d, g, k) > 0) || !allFinite(d, k)) memcpy(d, g, sizeof(aswNum) * (size_t)k);
+  if (!(dot(d, g, k) > 0) || !aswu_allFinite(d, k)) memcpy(d, g, sizeof(aswNum) * (size_t)k);
 }
 
 // Largest step length t allowed along d (S6): |t d|_inf <= 4 max(|y|_inf, nu0), where
@@ -413,7 +401,7 @@ static aswNum lineSearchQuad(const aswNum* z, const aswNum* s, aswNum rho0, aswN
 // exactly whatever the status.
 aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, const aswNum* b,
                        aswNum c, int n, int k, const aswQpOption* opt) {
-  aswStatus st = checkProblem(W, b, c, n, k);
+  aswStatus st = checkProblem(W, b, c, n, k, opt);
   if (st != ASW_OK) return st;
   if (!a || !nu) return ASW_ERR_INVALID;
   aswQpOption defopt;
@@ -480,7 +468,7 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
       moved |= (yn != y[j]);
       yt[j] = yn;
     }
-    if (!moved || !allFinite(yt, k)) {
+    if (!moved || !aswu_allFinite(yt, k)) {
       status = ASW_SOLVE_STALLED;
       break;
     }
@@ -572,7 +560,7 @@ static aswNum lineSearchPow(const powCrit* pc, const aswNum* z, const aswNum* s,
 // scan (phi' is no longer piecewise linear).
 aswStatus aswu_qpSolvePow(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, const aswNum* b,
                           aswNum c, aswNum p, int n, int k, const aswQpOption* opt) {
-  aswStatus st = checkProblem(W, b, c, n, k);
+  aswStatus st = checkProblem(W, b, c, n, k, opt);
   if (st != ASW_OK) return st;
   if (!a || !nu) return ASW_ERR_INVALID;
   if (!(p > 1) || !isfinite(p)) return ASW_ERR_RANGE;
@@ -642,7 +630,7 @@ aswStatus aswu_qpSolvePow(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* 
       yt[j] = y[j] + t * d[j];
       moved |= (yt[j] != y[j]);
     }
-    if (!moved || !allFinite(yt, k)) {
+    if (!moved || !aswu_allFinite(yt, k)) {
       status = ASW_SOLVE_STALLED;
       break;
     }
@@ -660,10 +648,10 @@ aswStatus aswu_qpSolvePow(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* 
 
 aswStatus aswu_qpSolvePaper(aswNum* a, aswQpInfo* info, const aswNum* W, const aswNum* b,
                             const aswNum* a0, aswNum c, int n, int k, const aswQpOption* opt) {
-  aswStatus st = checkProblem(W, b, c, n, k);
+  aswStatus st = checkProblem(W, b, c, n, k, opt);
   if (st != ASW_OK) return st;
   if (!a) return ASW_ERR_INVALID;
-  if (a0 && !allFinite(a0, n)) return ASW_ERR_INVALID;
+  if (a0 && !aswu_allFinite(a0, n)) return ASW_ERR_INVALID;
   aswQpOption defopt;
   if (!opt) {
     aswu_qpDefaultOption(&defopt);
@@ -1055,7 +1043,8 @@ static aswStatus lpCheck(const aswNum* cost, const aswNum* A, const aswNum* b, c
                          const aswNum* u, int m, int n) {
   if (!cost || !A || !b || !l || !u) return ASW_ERR_INVALID;
   if (m < 1 || m > LP_MAXM || n < 1 || n > ASW_LP_MAXN) return ASW_ERR_RANGE;
-  if (!allFinite(cost, n) || !allFinite(A, m * n) || !allFinite(b, m) || !allFinite(l, n)) {
+  if (!aswu_allFinite(cost, n) || !aswu_allFinite(A, m * n) || !aswu_allFinite(b, m) ||
+      !aswu_allFinite(l, n)) {
     return ASW_ERR_INVALID;
   }
   for (int j = 0; j < n; j++) {
@@ -1366,7 +1355,7 @@ static void scaleRow(aswNum* dst, const aswNum* src, int n, aswNum rs) {
 
 aswStatus aswu_demand(aswNum* a, aswNum* nu, aswDemandInfo* info, aswLpBasis* basis,
                       const aswNum* W, const aswNum* b, int n, int k, const aswQpOption* opt) {
-  aswStatus st = checkProblem(W, b, 1.0, n, k);
+  aswStatus st = checkProblem(W, b, 1.0, n, k, opt);
   if (st != ASW_OK) return st;
   if (!info) return ASW_ERR_INVALID;
   aswQpOption defopt;
@@ -1502,10 +1491,10 @@ static aswStatus capacityOneRow(aswNum* T, aswNum* a, aswCapacityInfo* info, asw
 aswStatus aswu_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis* basis,
                         const aswNum* W, const aswNum* b, const aswNum* g, int n, int k,
                         int T_nonneg, const aswQpOption* opt) {
-  aswStatus st = checkProblem(W, b, 1.0, n, k);
+  aswStatus st = checkProblem(W, b, 1.0, n, k, opt);
   if (st != ASW_OK) return st;
   if (!T || !a || !g) return ASW_ERR_INVALID;
-  if (!allFinite(g, k)) return ASW_ERR_INVALID;
+  if (!aswu_allFinite(g, k)) return ASW_ERR_INVALID;
   aswQpOption defopt;
   if (!opt) {
     aswu_qpDefaultOption(&defopt);

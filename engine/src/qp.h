@@ -57,6 +57,23 @@ typedef enum aswSolveStatus_ {
 const char* aswu_solveStatusName(aswSolveStatus s);
 
 //------------------------------------------------------------------------------------------------
+// 1 when every entry is finite: v * 0 is 0 for finite v and NaN for an infinity or a NaN, and
+// the sum keeps a NaN (two instructions an entry and no branch, instead of isfinite's test).
+static inline int aswu_allFinite(const aswNum* v, int n) {
+  aswNum z0 = 0, z1 = 0, z2 = 0, z3 = 0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    z0 += v[i] * 0.0;
+    z1 += v[i + 1] * 0.0;
+    z2 += v[i + 2] * 0.0;
+    z3 += v[i + 3] * 0.0;
+  }
+  for (; i < n; i++)
+    z0 += v[i] * 0.0;
+  return (z0 + z1) + (z2 + z3) == 0;
+}
+
+//------------------------------------------------------------------------------------------------
 // Options. Every tolerance is relative to a scale stated next to it; the defaults are set by
 // the aswu_*DefaultOption functions and documented in docs/solvers.md ("Tolerances").
 
@@ -71,24 +88,27 @@ typedef struct aswLpOption_ {
 
 typedef struct aswQpOption_ {
   // Dual semismooth Newton (aswu_qpSolve, aswu_qpSolvePow).
-  aswNum tol;         // converged when |W a - b|_inf <= tol * scale (aswQpInfo) (1e-12)
-  aswNum reg;         // Levenberg term, relative to trace(H) / k (1e-12)
-  aswNum infeas_tol;  // certificate margin, relative to |b|.|y| + c sum_i |w_i|.|y| (1e-9)
-  aswNum armijo;      // sufficient-ascent constant for the unit Newton step (1e-4)
-  int maxiter;        // Newton iterations (100)
-  int known_feasible; // 1: some 0 <= a <= c solves W a = b (the caller knows it, e.g. from
-                      // aswu_demand's s* <= 1), so no infeasibility certificate is tested;
-                      // an infeasible problem then ends STALLED or MAXITER, never OPTIMAL (0)
+  aswNum tol;          // converged when |W a - b|_inf <= tol * scale (aswQpInfo) (1e-12)
+  aswNum reg;          // Levenberg term, relative to trace(H) / k (1e-12)
+  aswNum infeas_tol;   // certificate margin, relative to |b|.|y| + c sum_i |w_i|.|y| (1e-9)
+  aswNum armijo;       // sufficient-ascent constant for the unit Newton step (1e-4)
+  int maxiter;         // Newton iterations (100)
+  int known_feasible;  // 1: some 0 <= a <= c solves W a = b (the caller knows it, e.g. from
+                       // aswu_demand's s* <= 1), so no infeasibility certificate is tested;
+                       // an infeasible problem then ends STALLED or MAXITER, never OPTIMAL (0)
+  int input_finite;    // 1: the caller has checked that W and b are finite; the solvers of this
+                       // header skip that scan (used along a turn, where one W serves the demand,
+                       // the QP and the capacity) (0)
   // The paper's iterative scheme (aswu_qpSolvePaper).
   aswNum paper_eps;      // shift of out-of-range activations per iteration, Eq. 18 [-] (0.01)
   aswNum paper_box_tol;  // bound violation accepted by the stop test [-] (0)
   int paper_maxiter;     // iterations (10000)
   // Muscle demand (aswu_demand).
-  aswNum demand_slack;  // the secondary QP's ceiling is s* (1 + demand_slack) (1e-6)
+  aswNum demand_slack;     // the secondary QP's ceiling is s* (1 + demand_slack) (1e-6)
   aswNum demand_qp_above;  // the secondary QP runs only when s* exceeds this (-inf: always)
-  aswNum unbal_tol;     // "unbalanceable" when t* <= unbal_tol max_j sum_i |W_ji| / |b|_inf,
-                        // i.e. s* above 1 / unbal_tol times its lower bound (1e-9)
-  aswLpOption lp;       // the LP used by aswu_demand and aswu_capacity
+  aswNum unbal_tol;        // "unbalanceable" when t* <= unbal_tol max_j sum_i |W_ji| / |b|_inf,
+                           // i.e. s* above 1 / unbal_tol times its lower bound (1e-9)
+  aswLpOption lp;          // the LP used by aswu_demand and aswu_capacity
 } aswQpOption;
 
 void aswu_lpDefaultOption(aswLpOption* opt);

@@ -635,15 +635,16 @@ Test(qp, qp_infeasible_certified) {
       count, maxit, minmargin);
 }
 
-// known_feasible skips only the certificate tests: on feasible problems the same iterates
-// bit for bit; on an infeasible one (a caller's mistake) it runs to maxiter with finite outputs
-// in the bounds.
+// known_feasible skips only the certificate tests and input_finite only the finiteness scan:
+// on feasible problems the same iterates bit for bit; on an infeasible one (a caller's mistake)
+// the QP ends without OPTIMAL, with finite outputs in the bounds.
 Test(qp, qp_known_feasible) {
   Rng rng = {5151};
   aswQpOption o1, o2;
   aswu_qpDefaultOption(&o1);
   o2 = o1;
   o2.known_feasible = 1;
+  o2.input_finite = 1;  // the inputs are finite: the same results again, demand and capacity too
   int same = 0;
   for (int t = 0; t < 200; t++) {
     Prob p;
@@ -656,6 +657,15 @@ Test(qp, qp_known_feasible) {
     cr_assert_eq(i2.status, ASW_SOLVE_OPTIMAL);
     cr_assert_eq(i1.iterations, i2.iterations);
     cr_assert(memcmp(a1, a2, sizeof(double) * (size_t)p.n) == 0, "problem %d differs", t);
+    aswDemandInfo d1, d2;
+    aswu_demand(a1, NULL, &d1, NULL, p.W, p.b, p.n, p.k, &o1);
+    aswu_demand(a2, NULL, &d2, NULL, p.W, p.b, p.n, p.k, &o2);
+    cr_assert(d1.demand == d2.demand && memcmp(a1, a2, sizeof(double) * (size_t)p.n) == 0);
+    double g[ASW_QP_MAXK] = {0, 0, 1}, T1, T2;
+    aswCapacityInfo c1, c2;
+    aswu_capacity(&T1, a1, &c1, NULL, p.W, p.b, g, p.n, p.k, 0, &o1);
+    aswu_capacity(&T2, a2, &c2, NULL, p.W, p.b, g, p.n, p.k, 0, &o2);
+    cr_assert(c1.status == c2.status && (T1 == T2 || (isnan(T1) && isnan(T2))));
     same++;
   }
   Prob p;
