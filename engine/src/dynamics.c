@@ -274,8 +274,9 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
     P->vel[i] = aswu_dot3(mp->e, dv);
   }
   // 2. Forces: the curves of Eq. 7.
+  const aswNum ivs = 1 / m->vel_scale;
   for (int i = 0; i < n; i++) {
-    const aswNum x = P->length[i] / m->mus[i].l0, vn = P->vel[i] / m->vel_scale;
+    const aswNum x = P->length[i] / m->mus[i].l0, vn = P->vel[i] * ivs;
     P->Fact[i] = m->mus[i].F0 * aswm_f1(x) * aswm_f2(vn);
     P->Fpas[i] = m->mus[i].F0 * aswm_f3(x);
   }

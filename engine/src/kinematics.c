@@ -399,9 +399,9 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
   for (int i = 0; i < ASW_NANGLE; i++) {
     // Eq. 1: H_i = w (a - aM)^4 / da^4, so H_i'' = 12 w (a - aM)^2 / da^4.
     const aswNum mid = 0.5 * (m->alpha_max[i] + m->alpha_min[i]);
-    const aswNum half = 0.5 * (m->alpha_max[i] - m->alpha_min[i]);
-    const aswNum u = (alpha[i] - mid) / half;
-    d2H[i] = 12 * m->weight[i] * u * u / (half * half);
+    const aswNum ih = 2 / (m->alpha_max[i] - m->alpha_min[i]);
+    const aswNum u = (alpha[i] - mid) * ih;
+    d2H[i] = 12 * m->weight[i] * u * u * (ih * ih);
   }
   aswNum mu[ASW_NDOF][3];
   aswk_jointMoments(k, mu);
@@ -516,12 +516,11 @@ aswNum asw_ergonomic(const aswModel* m, const aswNum alpha[ASW_NANGLE], aswNum* 
   aswNum H = 0;
   for (int i = 0; i < ASW_NANGLE; i++) {
     // Eq. 1: w (a - aM)^4 / da^4, aM = (max + min)/2, da = (max - min)/2
-    aswNum mid = 0.5 * (m->alpha_max[i] + m->alpha_min[i]);
-    aswNum half = 0.5 * (m->alpha_max[i] - m->alpha_min[i]);
-    aswNum u = (alpha[i] - mid) / half;
-    aswNum u2 = u * u;
+    const aswNum mid = 0.5 * (m->alpha_max[i] + m->alpha_min[i]);
+    const aswNum ih = 2 / (m->alpha_max[i] - m->alpha_min[i]);  // 1 / da: one division
+    const aswNum u = (alpha[i] - mid) * ih, u2 = u * u;
     H += m->weight[i] * u2 * u2;
-    if (dH) dH[i] = 4 * m->weight[i] * u2 * u / half;
+    if (dH) dH[i] = 4 * m->weight[i] * u2 * u * ih;
   }
   return H;
 }
