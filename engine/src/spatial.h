@@ -115,7 +115,8 @@ static inline void aswu_mulMatTMat3(aswNum r[9], const aswNum A[9], const aswNum
 static inline void aswu_mulMatMatT3(aswNum r[9], const aswNum A[9], const aswNum B[9]) {
   for (int i = 0; i < 3; i++) {
     for (int j = 0; j < 3; j++) {
-      r[3 * i + j] = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
+      r[3 * i + j] =
+          A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
     }
   }
 }
@@ -175,13 +176,18 @@ static inline void aswu_logRot(aswNum w[3], const aswNum R[9]) {
   if (c > 1) c = 1;
   if (c < -1) c = -1;
   aswNum v[3] = {R[7] - R[5], R[2] - R[6], R[3] - R[1]};
-  const aswNum sn = 0.5 * aswu_norm3(v);  // sin th
-  aswNum th = aswf_atan2(sn, c);
-  if (th < 1e-6) {
-    // sin(th)/th ~ 1 - th^2/6
-    aswu_scl3(w, v, 0.5 * (1 + th * th / 6));
+  const aswNum s2 = 0.25 * aswu_dot3(v, v);  // sin^2 th
+  if (c > 0 && s2 < 1e-3) {
+    // Small angles (below 1.8 deg: the path derivatives' neighbours, most steps): w = v/2 times
+    // th / sin th = asin(x) / x, x^2 = s2, by its series to x^10 (the next term is below 2e-20).
+    const aswNum f =
+        1 + s2 * (1.0 / 6 +
+                  s2 * (3.0 / 40 + s2 * (5.0 / 112 + s2 * (35.0 / 1152 + s2 * (63.0 / 2816)))));
+    aswu_scl3(w, v, 0.5 * f);
     return;
   }
+  const aswNum sn = sqrt(s2);  // sin th
+  aswNum th = aswf_atan2(sn, c);
   if (th > 3.1415) {
     // Near pi: axis from the symmetric part.
     aswNum d[3] = {R[0], R[4], R[8]};

@@ -5,6 +5,7 @@
 // Model: fixture_paperKinematics() (Tables 1, 3, 4 typed in), not the model-file loader.
 #include <criterion/criterion.h>
 #include <criterion/logging.h>
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -1005,4 +1006,32 @@ Test(kinematics, grip_rate_matches_differences) {
   }
   cr_log_info("asw_gripRate vs central differences of asw_grip: %.2e", worst);
   cr_assert(worst < 1e-9, "grip rate off by %.3e", worst);
+}
+
+// The engine's rotation logarithm (spatial.h) against the rotation vectors it came from, from
+// 1e-9 to 3 rad, densely around the 1.8 deg where it switches from its series to
+// atan2: the angle within 2e-16 rad plus 4 ulp of it.
+Test(kinematics, logrot_small_and_large) {
+  unsigned long long rng = 0x5eed0009u;
+  double worst = 0, atth = 0;
+  int n = 0;
+  for (int trial = 0; trial < 20000; trial++) {
+    double th = trial < 10000 ? pow(10, -9 + 9.5 * fixture_rand(&rng))
+                              : 0.0316 * (0.9 + 0.2 * fixture_rand(&rng));
+    if (th > 3.0) th = 3.0;  // nearer pi the logarithm itself is ill conditioned
+    double u[3], un = 0;
+    for (int c = 0; c < 3; c++) u[c] = 2 * fixture_rand(&rng) - 1, un += u[c] * u[c];
+    double w[3], R[9], w2[3];
+    for (int c = 0; c < 3; c++) w[c] = u[c] / sqrt(un) * th;
+    ref_expRot(R, w);
+    aswu_logRot(w2, R);
+    double e = 0;
+    for (int c = 0; c < 3; c++) e = fmax(e, fabs(w2[c] - w[c]));
+    e /= 2e-16 + 4 * DBL_EPSILON * th;
+    if (e > worst) worst = e, atth = th;
+    n++;
+  }
+  cr_log_info("aswu_logRot: %d rotations, largest error %.2f of the bound (angle %.3g rad)", n,
+              worst, atth);
+  cr_assert(worst <= 1, "log off by %.2f of the bound at %.3g rad", worst, atth);
 }
