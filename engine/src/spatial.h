@@ -152,11 +152,12 @@ static inline void aswu_axisAngle(aswNum R[9], const aswNum u[3], aswNum ang) {
 // Rotation exp([w]x) for a rotation vector w.
 static inline void aswu_expRot(aswNum R[9], const aswNum w[3]) {
   const aswNum t2 = aswu_dot3(w, w);
-  if (t2 < 1e-8) {
-    // R = I + a [w]x + b [w]x^2 with a = sin t / t, b = (1 - cos t) / t^2 by their series:
-    // below |t| = 1e-4 the next terms (t^6 / 5040, t^6 / 40320) are under 1e-27, and the
-    // small steps of the solvers need neither a square root nor a sine.
-    const aswNum a = 1 - t2 / 6 * (1 - t2 / 20), b = 0.5 - t2 / 24 * (1 - t2 / 30);
+  if (t2 < 1e-3) {
+    // R = I + a [w]x + b [w]x^2 with a = sin t / t, b = (1 - cos t) / t^2 by their series to
+    // t^8: below |t| = 0.0316 (1.8 deg) the next terms (t^10 / 39916800, t^10 / 479001600) are
+    // under 3e-23, and the solvers' steps need neither a square root nor a sine.
+    const aswNum a = 1 - t2 / 6 * (1 - t2 / 20 * (1 - t2 / 42 * (1 - t2 / 72)));
+    const aswNum b = 0.5 - t2 / 24 * (1 - t2 / 30 * (1 - t2 / 56 * (1 - t2 / 90)));
     const aswNum x = w[0], y = w[1], z = w[2];
     R[0] = 1 - b * (y * y + z * z), R[1] = -a * z + b * x * y, R[2] = a * y + b * x * z;
     R[3] = a * z + b * x * y, R[4] = 1 - b * (x * x + z * z), R[5] = -a * x + b * y * z;

@@ -680,7 +680,7 @@ Test(kinematics, body_rates_equal_jacobian_times_rates) {
   cr_assert(worst < 1e-14, "body rates differ from J z by %.3e", worst);
 }
 
-// aswu_expRot's series branch (|w| < 1e-4) against the Rodrigues formula in long double, on
+// aswu_expRot's series branch (|w| < 0.0316) against the Rodrigues formula in long double, on
 // both sides of the switch; and aswk_step's conditional re-orthonormalization: a million
 // random small steps leave R^T R within 1e-14 of the identity.
 Test(kinematics, exp_rot_series_and_drift) {
@@ -688,7 +688,7 @@ Test(kinematics, exp_rot_series_and_drift) {
   double worst = 0;
   for (int t = 0; t < 20000; t++) {
     double w[3], R[9];
-    const double mag = pow(10, -12 + 9 * fixture_rand(&rng));  // 1e-12 .. 1e-3
+    const double mag = pow(10, -12 + 11.5 * fixture_rand(&rng));  // 1e-12 .. 0.3
     for (int c = 0; c < 3; c++) w[c] = mag * (2 * fixture_rand(&rng) - 1);
     aswu_expRot(R, w);
     long double th = sqrtl((long double)w[0] * w[0] + (long double)w[1] * w[1] +
@@ -716,7 +716,7 @@ Test(kinematics, exp_rot_series_and_drift) {
       drift = fmax(drift, fabs(g - (a == b)));
     }
   }
-  cr_log_info("expRot vs Rodrigues (long double), |w| 1e-12 .. 1e-3: %.2e; R^T R - I after 1e6 "
+  cr_log_info("expRot vs Rodrigues (long double), |w| 1e-12 .. 0.3: %.2e; R^T R - I after 1e6 "
               "steps: %.2e", worst, drift);
   cr_assert(worst < 4e-16, "expRot off by %.3e", worst);
   cr_assert(drift < 1e-14, "rotation drifted by %.3e", drift);
