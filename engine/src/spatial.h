@@ -154,10 +154,10 @@ static inline void aswu_expRot(aswNum R[9], const aswNum w[3]) {
   const aswNum t2 = aswu_dot3(w, w);
   if (t2 < 1e-3) {
     // R = I + a [w]x + b [w]x^2 with a = sin t / t, b = (1 - cos t) / t^2 by their series to
-    // t^8: below |t| = 0.0316 (1.8 deg) the next terms (t^10 / 39916800, t^10 / 479001600) are
-    // under 3e-23, and the solvers' steps need neither a square root nor a sine.
-    const aswNum a = 1 - t2 / 6 * (1 - t2 / 20 * (1 - t2 / 42 * (1 - t2 / 72)));
-    const aswNum b = 0.5 - t2 / 24 * (1 - t2 / 30 * (1 - t2 / 56 * (1 - t2 / 90)));
+    // t^6: below |t| = 0.0316 (1.8 deg) the next terms (t^8 / 362880, t^8 / 3628800) are
+    // under 3e-18, and the solvers' steps need neither a square root nor a sine.
+    const aswNum a = 1 - t2 / 6 * (1 - t2 / 20 * (1 - t2 / 42));
+    const aswNum b = 0.5 - t2 / 24 * (1 - t2 / 30 * (1 - t2 / 56));
     const aswNum x = w[0], y = w[1], z = w[2];
     R[0] = 1 - b * (y * y + z * z), R[1] = -a * z + b * x * y, R[2] = a * y + b * x * z;
     R[3] = a * z + b * x * y, R[4] = 1 - b * (x * x + z * z), R[5] = -a * x + b * y * z;
