@@ -433,6 +433,15 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
         y = ad->sy * ey.ab;
       }
       const int gi = angleGroup[i];
+      // The factors that do not depend on the direction, divided once: 1 / r2 (atan2), and
+      // 1 / (1 - x^2) and its square root (asin).
+      aswNum ir2 = 0, ic = 0, ic2 = 0;
+      if (ad->isAsin) {
+        const aswNum c2 = aswu_max((1 - x) * (1 + x), 1e-300);
+        ic2 = 1 / c2, ic = 1 / sqrt(c2);
+      } else {
+        ir2 = 1 / (x * x + y * y);
+      }
       for (int q = 0; q < nq; q++) {
         const aswNum* wa = ad->prox >= 0 ? Om[q][ad->prox] : zero;
         const aswNum* wb = Om[q][ad->dist];
@@ -441,13 +450,13 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
         entryRate(&ex, gx, wa, wb, rel, &dx, dgx);
         if (ad->isAsin) {
           // w = g / sqrt(1 - x^2): dw = dg / sqrt(1 - x^2) + g x dx / (1 - x^2)^(3/2).
-          const aswNum c2 = aswu_max((1 - x) * (1 + x), 1e-300), ic = 1 / sqrt(c2);
-          for (int c = 0; c < 3; c++) dw[c] = (dgx[c] + gx[c] * x * dx / c2) * ic;
+          const aswNum xdx = x * dx * ic2;
+          for (int c = 0; c < 3; c++) dw[c] = (dgx[c] + gx[c] * xdx) * ic;
         } else {
           // w = (x gy - y gx) / r2: dw = (dx gy + x dgy - dy gx - y dgx - 2 w (x dx + y dy)) / r2.
           aswNum dy, dgy[3];
           entryRate(&ey, gy, wa, wb, rel, &dy, dgy);
-          const aswNum ir2 = 1 / (x * x + y * y), dr = 2 * (x * dx + y * dy);
+          const aswNum dr = 2 * (x * dx + y * dy);
           for (int c = 0; c < 3; c++) {
             dw[c] = (dx * gy[c] + x * dgy[c] - dy * gx[c] - y * dgx[c] - dr * w[i][c]) * ir2;
           }
