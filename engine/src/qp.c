@@ -1079,8 +1079,8 @@ static int lpWarmStart(lpWork* w, const aswLpBasis* bs, const aswNum* cost) {
   if (nbasic != m || badup) return 0;
   for (int i = 0; i < m; i++) {
     int j = n + i;
-    w->sgn[i] = 1, w->lo[j] = w->up[j] = w->x[j] = 0, w->stat[j] = LP_AT_LO, w->cost[j] = 0;
-    w->dir[j] = 0;
+    w->sgn[i] = 1, w->lo[j] = w->up[j] = w->x[j] = 0, w->cost[j] = 0;
+    lpSetStat(w, j, LP_AT_LO);  // fixed: pricing sign 0
     int h = bs->head[i];
     if (h < 0 || h >= n || bs->stat[h] != LP_BASIC) return 0;
     w->head[i] = h;
@@ -1107,16 +1107,32 @@ static void lpScales(const aswNum* cost, const aswNum* A, const aswNum* b, const
   *scale_d = maxd(1.0, normInf(cost, n));
 }
 
+// *info (nullable) of a solve ending at x; the infeasibility only when full.
+static void lpInfo(aswLpInfo* info, aswSolveStatus status, int iters, int iters1, int warm,
+                   const aswNum* cost, const aswNum* A, const aswNum* b, const aswNum* x, int m,
+                   int n, int full) {
+  if (!info) return;
+  memset(info, 0, sizeof(*info));
+  info->status = status;
+  info->iterations = iters;
+  info->iterations_phase1 = iters1;
+  info->warm = warm;
+  info->objective = dot(cost, x, n);
+  for (int i = 0; full && i < m; i++) {
+    info->infeasibility = maxd(info->infeasibility, fabs(dot(A + i * n, x, n) - b[i]));
+  }
+}
+
 // Warm start in the common case, written out for m <= 3 rows: the stored basis is still
 // optimal for the new A and b (so it was on 97 % of the frames of the default turn). The
 // basic values come from the explicit inverse of the m x m basis matrix (adjugate over
 // determinant), the duals from its transpose; the basis must be well conditioned
 // (|det| >= 1e-8 times the product of its column norms), its values within their bounds and
 // every reduced cost of the right sign, each to the tolerances of lpIterate. Anything else
-// returns 0 and the caller runs the general simplex, which decides all cases itself. x gets
-// the solution and y (3 entries) the duals only when it returns 1. About a
-// tenth of the work of lpWarmStart + lpIterate, whose generic loops cost more than these
-// products for so few rows.
+// returns 0 and the caller runs the general simplex, which decides all cases itself. x and y
+// (3 entries) are scratch either way; they hold the solution and its duals when it returns 1.
+// About a tenth of the work of lpWarmStart + lpIterate, whose generic loops cost more than
+// these products for so few rows.
 static int lpWarmOptimal(aswNum* x, aswNum* y, const aswLpBasis* bs, const aswNum* cost,
                          const aswNum* A, const aswNum* b, const aswNum* l, const aswNum* u, int m,
                          int n, aswNum tol_p, aswNum tol_d) {
@@ -1177,7 +1193,7 @@ static int lpWarmOptimal(aswNum* x, aswNum* y, const aswLpBasis* bs, const aswNu
     Bi[8] = (B[0] * B[4] - B[1] * B[3]) * id;
   }
   if (!(fabs(det) >= 1e-8 * cn)) return 0;  // also NaN
-  aswNum yv[3] = {0, 0, 0};
+  y[0] = y[1] = y[2] = 0;
   for (int c = 0; c < m; c++) {
     aswNum xb = 0, yc = 0;
     for (int i = 0; i < m; i++)
@@ -1185,14 +1201,14 @@ static int lpWarmOptimal(aswNum* x, aswNum* y, const aswLpBasis* bs, const aswNu
     const int j = head[c];
     if (!(xb >= l[j] - tol_p && xb <= u[j] + tol_p)) return 0;
     x[j] = xb;
-    y[c] = yv[c] = yc;
+    y[c] = yc;
   }
   // Reduced costs d = cost - A^T y: at a lower bound d >= -tol_d, at an upper one d <= tol_d
   // (fixed columns may have either sign).
   for (int j = 0; j < n; j++) {
     const int st = bs->stat[j];
     if (st == LP_BASIC || !(u[j] > l[j])) continue;
-    const aswNum d = cost[j] - (yv[0] * A0[j] + yv[1] * A1[j] + yv[2] * A2[j]);
+    const aswNum d = cost[j] - (y[0] * A0[j] + y[1] * A1[j] + y[2] * A2[j]);
     if (st == LP_AT_LO ? d < -tol_d : d > tol_d) return 0;
   }
   return 1;
@@ -1217,15 +1233,7 @@ static void lpSolveCore(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpB
           d[j] -= yw[i] * A[i * n + j];
       }
     }
-    if (info) {
-      memset(info, 0, sizeof(*info));
-      info->status = ASW_SOLVE_OPTIMAL;
-      info->warm = 1;
-      info->objective = dot(cost, x, n);
-      for (int i = 0; full && i < m; i++) {
-        info->infeasibility = maxd(info->infeasibility, fabs(dot(A + i * n, x, n) - b[i]));
-      }
-    }
+    lpInfo(info, ASW_SOLVE_OPTIMAL, 0, 0, 1, cost, A, b, x, m, n, full);
     return;
   }
   lpWork w;
@@ -1276,8 +1284,8 @@ static void lpSolveCore(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpB
       for (int i = 0; i < m; i++) {
         int j = n + i;
         w.cost[j] = 0, w.lo[j] = 0, w.up[j] = 0;
-        if (w.stat[j] != LP_BASIC) w.x[j] = 0, w.stat[j] = LP_AT_LO;
-        w.dir[j] = 0;  // fixed
+        if (w.stat[j] != LP_BASIC) w.x[j] = 0;
+        lpSetStat(&w, j, w.stat[j] == LP_BASIC ? LP_BASIC : LP_AT_LO);  // fixed: sign 0
       }
       status = lpIterate(&w, &iters, opt->maxiter, 0, 0);
     }
@@ -1300,17 +1308,7 @@ static void lpSolveCore(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpB
     for (int j = 0; j < n; j++)
       d[j] = lpReducedCost(&w, j);
   }
-  if (info) {
-    memset(info, 0, sizeof(*info));
-    info->status = status;
-    info->iterations = iters;
-    info->iterations_phase1 = iters1;
-    info->warm = warm;
-    info->objective = dot(cost, x, n);
-    for (int i = 0; full && i < m; i++) {
-      info->infeasibility = maxd(info->infeasibility, fabs(dot(A + i * n, x, n) - b[i]));
-    }
-  }
+  lpInfo(info, status, iters, iters1, warm, cost, A, b, x, m, n, full);
 }
 
 aswStatus aswu_lpSolveWarm(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, aswLpBasis* basis,
