@@ -84,6 +84,22 @@ void asw_gripRate(const aswCockpit* c, aswNum theta, aswGrip* dg) {
   dg->t2[2] = axis[0] * dg->tangent[1] - axis[1] * dg->tangent[0];
 }
 
+void asw_gripTurn(const aswCockpit* c, const aswGrip* g, const aswGrip* dg, aswNum s,
+                  aswGrip* out) {
+  // With e_r = -dg.tangent, e_t = tangent and dg.point = rr e_t (asw_gripRate):
+  //   point(s) = point + sin s dg.point + (1 - cos s) rr dg.tangent,
+  //   tangent(s) = cos s tangent + sin s dg.tangent, t2 likewise (t2 = axis x tangent).
+  aswNum ss, cs;
+  aswf_sincos(s, &ss, &cs);
+  const aswNum rr = c->radius + c->knob_offset, vc = 1 - cs;
+  *out = *g;
+  for (int i = 0; i < 3; i++) {
+    out->point[i] = g->point[i] + (ss * dg->point[i] + vc * rr * dg->tangent[i]);
+    out->tangent[i] = cs * g->tangent[i] + ss * dg->tangent[i];
+    out->t2[i] = cs * g->t2[i] + ss * dg->t2[i];
+  }
+}
+
 //------------------------------------------------------------------------------------------------
 // Steering-angle profiles.
 

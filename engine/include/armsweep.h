@@ -174,6 +174,12 @@ void asw_grip(const aswCockpit* c, aswNum theta, aswGrip* g);
 // center and wheel_axis do not move with theta and are set to 0.
 void asw_gripRate(const aswCockpit* c, aswNum theta, aswGrip* dg);
 
+// The grip target at theta + s from g = asw_grip(c, theta) and dg = asw_gripRate(c, theta):
+// the knob turned by s about the wheel axis, two products a component instead of asw_grip's
+// trigonometry (the posture's path derivatives take it at theta +- h).
+void asw_gripTurn(const aswCockpit* c, const aswGrip* g, const aswGrip* dg, aswNum s,
+                  aswGrip* out);
+
 // Knob pose at steering angle theta, in the arm frame (the cockpit frame mirrored to a right
 // arm when side is ASW_LEFT). Outputs (any may be NULL): grip point [m], knob axis (unit,
 // toward the driver), tangent (unit, direction of increasing theta), wheel axis (unit, toward

@@ -825,24 +825,6 @@ static void gripTheta(const Eval* e, const aswCockpit* c, const Target* tg, aswN
   memset(Gth, 0, sizeof(aswNum) * 3 * ASW_NDOF);
 }
 
-// The grip target at theta + s from the one at theta and its rates: the knob turns by s about
-// the wheel axis, so with e_r = -dt.tangent, e_t = tangent and dt.point = r e_t,
-//   point(s) = point + sin s dt.point + (1 - cos s) r dt.tangent,
-//   tangent(s) = cos s tangent + sin s dt.tangent, t2 likewise (t2 = axis x tangent).
-// Two products a component instead of asw_grip's trigonometry.
-static void turnTarget(const aswCockpit* c, const Target* tg, const Target* dt, aswNum s,
-                       Target* ts) {
-  aswNum ss, cs;
-  aswf_sincos(s, &ss, &cs);
-  const aswNum rr = c->radius + c->knob_offset, vc = 1 - cs;
-  *ts = *tg;
-  for (int i = 0; i < 3; i++) {
-    ts->point[i] = tg->point[i] + (ss * dt->point[i] + vc * rr * dt->tangent[i]);
-    ts->tangent[i] = cs * tg->tangent[i] + ss * dt->tangent[i];
-    ts->t2[i] = cs * tg->t2[i] + ss * dt->t2[i];
-  }
-}
-
 // First and second theta-derivatives of the posture at the converged pose p (evaluation e0),
 // as body rates per unit theta-rate: V (CoM velocity), W (angular velocity), and A, dW, the
 // accelerations at unit theta-rate and zero theta-acceleration. Also the exact reduced
@@ -920,7 +902,7 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
     for (int i = 0; i < ASW_NDOF; i++) dx[i] = s * xd[i];
     aswk_step(&ps, dx);
     Target ts;
-    turnTarget(c, tg, &dtg, s, &ts);
+    asw_gripTurn(c, tg, &dtg, s, &ts);
     evaluate(m, &ts, &ps, &es[q], 1);
     (*evals)++;
     lagGrad(&es[q], lam, Fs[q]);

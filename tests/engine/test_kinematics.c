@@ -977,17 +977,22 @@ Test(kinematics, reference_solver_chart) {
   cr_assert(maxjl < 1e-8, "left Jacobian off by %.3e", maxjl);
 }
 
+// The default cockpit with the knob off the rim line, for a right (c[0]) and a left arm (c[1]).
+static void gripCockpits(aswCockpit c[2]) {
+  asw_defaultCockpit(&c[0]);
+  c[0].knob_offset = 0.03;
+  c[1] = c[0];
+  c[1].side = ASW_LEFT;
+  c[1].center[1] = -c[0].center[1];
+}
+
 // asw_gripRate (the knob target's theta-rate used by the path derivatives) against central
 // differences of asw_grip, for a right and a left arm and a knob off the rim line. (The
 // velocities cannot show an error in the tangent's rate: with the knob axis fixed, rotating
 // tangent and t2 about it leaves the grip manifold unchanged.)
 Test(kinematics, grip_rate_matches_differences) {
   aswCockpit c[2];
-  asw_defaultCockpit(&c[0]);
-  c[0].knob_offset = 0.03;
-  c[1] = c[0];
-  c[1].side = ASW_LEFT;
-  c[1].center[1] = -c[0].center[1];
+  gripCockpits(c);
   double worst = 0;
   for (int k = 0; k < 2; k++) {
     for (double th = -3; th <= 3; th += 0.37) {
@@ -1006,6 +1011,36 @@ Test(kinematics, grip_rate_matches_differences) {
   }
   cr_log_info("asw_gripRate vs central differences of asw_grip: %.2e", worst);
   cr_assert(worst < 1e-9, "grip rate off by %.3e", worst);
+}
+
+// asw_gripTurn (the target at theta + s from the one at theta and its rate) against asw_grip at
+// theta + s, for the steps of the path derivatives and for large turns.
+Test(kinematics, grip_turn_matches_grip) {
+  aswCockpit c[2];
+  gripCockpits(c);
+  const double steps[] = {1e-6, -1e-6, 1e-4, -1e-4, 0.3, -2.5};
+  double worst = 0;
+  for (int k = 0; k < 2; k++) {
+    for (double th = -3; th <= 3; th += 0.37) {
+      aswGrip g, dg, t, want;
+      asw_grip(&c[k], th, &g);
+      asw_gripRate(&c[k], th, &dg);
+      for (unsigned q = 0; q < sizeof(steps) / sizeof(steps[0]); q++) {
+        asw_gripTurn(&c[k], &g, &dg, steps[q], &t);
+        asw_grip(&c[k], th + steps[q], &want);
+        cr_assert(memcmp(t.axis, want.axis, sizeof(t.axis)) == 0 &&
+                  memcmp(t.hand_axis, want.hand_axis, sizeof(t.hand_axis)) == 0 &&
+                  memcmp(t.center, want.center, sizeof(t.center)) == 0);
+        for (int i = 0; i < 3; i++) {
+          worst = fmax(worst, fabs(t.point[i] - want.point[i]));
+          worst = fmax(worst, fabs(t.tangent[i] - want.tangent[i]));
+          worst = fmax(worst, fabs(t.t2[i] - want.t2[i]));
+        }
+      }
+    }
+  }
+  cr_log_info("asw_gripTurn vs asw_grip at theta + s: %.2e", worst);
+  cr_assert(worst < 1e-15, "turned target off by %.3e", worst);
 }
 
 // The engine's rotation logarithm (spatial.h) against the rotation vectors it came from, from
