@@ -501,8 +501,13 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
   aswu_qpDefaultOption(&qo);
   qo.paper_eps = o->paper_eps;
   // One finiteness scan of W, b and the capacity row for all the solvers below (each would
-  // otherwise repeat it).
+  // otherwise repeat it). A non-finite problem (a frame with non-finite rates) is not solved:
+  // its loads stay as zeroLoads left them rather than carrying NaN.
   qo.input_finite = aswu_allFinite(Wt, 3 * n) && aswu_allFinite(bt, 3) && isfinite(P->yr);
+  if (!qo.input_finite) {
+    f->status = ASW_FRAME_NO_CONVERGENCE;
+    return ASW_OK;
+  }
   aswNum a[ASW_MAXMUS] = {0};
   aswQpInfo qi;
   memset(&qi, 0, sizeof(qi));

@@ -458,3 +458,20 @@ Test(dynamics, weakening_and_over_capacity, .timeout = 120) {
   for (int i = 0; i < T.m.nmus; i++) cr_assert(isfinite(f.act[i]) && isfinite(f.mforce[i]));
   asw_freeData(T.d);
 }
+
+// A frame whose rates are not finite (corrupted input) is reported unsolved with zero, finite
+// loads, never as an optimal frame carrying NaN.
+Test(dynamics, nonfinite_frame_not_solved) {
+  Turn T;
+  turnInit(&T, ASW_KNOB_TORQUE, 0.5);
+  aswFrame f;
+  turnFrame(&T, 2.0, &f);
+  cr_assert(solved(&f));
+  f.omega[ASW_RADIUS][0] = NAN;
+  cr_assert_eq(asw_solveLoads(&T.m, T.d, &T.lo, &T.c, &T.st, &f), ASW_OK);
+  cr_assert_eq(f.status, ASW_FRAME_NO_CONVERGENCE);
+  cr_assert(isfinite(f.demand) && isfinite(f.capacity) && isfinite(f.eq_residual));
+  for (int i = 0; i < T.m.nmus; i++)
+    cr_assert(isfinite(f.act[i]) && isfinite(f.mforce[i]) && f.act[i] == 0);
+  asw_freeData(T.d);
+}
