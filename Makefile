@@ -19,6 +19,15 @@ OPT      ?= -O2
 # -fno-math-errno lets sqrt and friends compile to single instructions; nothing reads errno.
 # Neither flag reassociates floating-point arithmetic: results are those of -O2.
 KERNEL_OPT ?= -O3 -fno-math-errno
+# Where the build machine has fused multiply-add (x86-64 processors since about 2013), the
+# kernels use it: a*b + c rounded once (-ffp-contract=fast; ISO C mode leaves it off) and the
+# three-operand AVX encoding, about 12 % off the per-frame time (docs/performance.md). Nothing
+# is reassociated; results differ from a baseline build in the last bits, and each build is
+# deterministic for any thread count. `make ISA=` builds for the x86-64 baseline.
+ifeq ($(origin ISA),undefined)
+  ISA := $(shell echo | $(CC) -march=native -dM -E - 2>/dev/null | grep -q '__FMA__' && \
+           echo '-mfma -ffp-contract=fast')
+endif
 SANITIZE ?=
 WERROR   ?=
 VERSION  := 0.1.0
@@ -129,7 +138,7 @@ $(foreach d,$(TEST_DIRS),$(eval $(call TEST_template,$(notdir $(patsubst %/,%,$(
 
 $(BUILD)/obj/tests/%.o: CFLAGS_ALL += -Itests/common -Iengine/src -Wno-missing-prototypes
 
-$(BUILD)/obj/engine/%.o $(BUILD)/obj/geometry/%.o: CFLAGS_ALL += $(KERNEL_OPT)
+$(BUILD)/obj/engine/%.o $(BUILD)/obj/geometry/%.o: CFLAGS_ALL += $(KERNEL_OPT) $(ISA)
 # The cockpit geometry shares the engine's sincos (engine/src/fastmath.h).
 $(BUILD)/obj/geometry/cockpit.o: CFLAGS_ALL += -Iengine/src
 

@@ -31,6 +31,9 @@
 
 // Relative size under which an accumulated line-search slope counts as zero (rounding).
 #define QP_SLOPE_ZERO 1e-14
+// Newton iterations after which the primal polish (S7) is tried at each iteration; the
+// pipeline's problems take 1-6.
+#define QP_POLISH_AFTER 8
 
 const char* aswu_solveStatusName(aswSolveStatus s) {
   switch (s) {
@@ -394,6 +397,86 @@ static aswNum lineSearchQuad(const aswNum* z, const aswNum* s, aswNum rho0, aswN
   return tprev;
 }
 
+// Primal polish on the free set (docs/solvers.md, S6). Once the Newton iteration has run long
+// on a degenerate problem (b on a face of the zonotope, the dual solutions far out), z = W^T y
+// carries about |y| eps |W| of rounding and the residual of a = clip(z) can stall above the
+// tolerance. The activations of the current free set F = {0 < z_i < c} are then computed
+// directly, the others held at their bounds, with the multipliers that go with them: for
+// r = W a - b, a_F -= W_F^T l and y -= l with (W_F W_F^T) l = r when F has at least k
+// columns; else a_F -= e with (W_F^T W_F) e = W_F^T r (a_F is then fixed by W a = b) and
+// y += W_F m with (W_F^T W_F) m = a_F - W_F^T y. Two passes, the second refining the first.
+// (ap, yp) is accepted when it satisfies the optimality conditions: a_F within [0, c], the
+// residual within tolr, W_F^T yp = a_F by construction, and every bound column on its side
+// (w_i . yp >= c at the ceiling, <= 0 at zero). Returns 1 then.
+static int qpPolish(aswNum* ap, aswNum* yp, const aswNum* a, const aswNum* y, const aswNum* act,
+                    const aswNum* W, const aswNum* b, aswNum c, int n, int k, aswNum tolr) {
+  int F[QP_MAXN], nf = 0;
+  for (int i = 0; i < n; i++) {
+    if (act[i] != 0) F[nf++] = i;
+  }
+  if (nf == 0) return 0;
+  memcpy(ap, a, sizeof(aswNum) * (size_t)n);
+  memcpy(yp, y, sizeof(aswNum) * (size_t)k);
+  aswNum r[QP_MAXK], G[QP_MAXK * QP_MAXK], L[QP_MAXK * QP_MAXK], v[QP_MAXN];
+  const int wide = nf >= k, m = wide ? k : nf;  // order of the Gram matrix, at most k
+  for (int p = 0; p < m; p++) {
+    for (int q = 0; q <= p; q++) {
+      aswNum sum = 0;
+      if (wide) {
+        for (int f = 0; f < nf; f++) sum += W[p * n + F[f]] * W[q * n + F[f]];
+      } else {
+        for (int j = 0; j < k; j++) sum += W[j * n + F[p]] * W[j * n + F[q]];
+      }
+      G[p * m + q] = G[q * m + p] = sum;
+    }
+  }
+  if (cholShift(L, G, 0, m) != 0) return 0;
+  for (int pass = 0; pass < 2; pass++) {
+    residualWab(r, W, ap, b, n, k);
+    if (wide) {
+      memcpy(v, r, sizeof(aswNum) * (size_t)k);
+      cholSolveInPlace(L, v, k);
+      for (int j = 0; j < k; j++) yp[j] -= v[j];
+      for (int f = 0; f < nf; f++) {
+        aswNum sum = 0;
+        for (int j = 0; j < k; j++) sum += W[j * n + F[f]] * v[j];
+        ap[F[f]] -= sum;
+      }
+    } else {
+      for (int f = 0; f < nf; f++) {
+        aswNum sum = 0;
+        for (int j = 0; j < k; j++) sum += W[j * n + F[f]] * r[j];
+        v[f] = sum;
+      }
+      cholSolveInPlace(L, v, nf);
+      for (int f = 0; f < nf; f++) ap[F[f]] -= v[f];
+    }
+  }
+  if (!wide) {  // the multipliers of the new a_F
+    for (int f = 0; f < nf; f++) {
+      aswNum sum = 0;
+      for (int j = 0; j < k; j++) sum += W[j * n + F[f]] * yp[j];
+      v[f] = ap[F[f]] - sum;
+    }
+    cholSolveInPlace(L, v, nf);
+    for (int j = 0; j < k; j++) {
+      for (int f = 0; f < nf; f++) yp[j] += W[j * n + F[f]] * v[f];
+    }
+  }
+  for (int f = 0; f < nf; f++) {
+    if (!(ap[F[f]] >= 0 && ap[F[f]] <= c)) return 0;
+  }
+  residualWab(r, W, ap, b, n, k);
+  if (!(normInf(r, k) <= tolr)) return 0;
+  for (int i = 0; i < n; i++) {
+    if (act[i] != 0) continue;
+    aswNum zi = 0;
+    for (int j = 0; j < k; j++) zi += W[j * n + i] * yp[j];
+    if (a[i] > 0 ? !(zi >= c) : !(zi <= 0)) return 0;
+  }
+  return 1;
+}
+
 // The iteration (docs/solvers.md, S1-S6). Each pass: primal point a = clip(W^T y) and its
 // residual; stop if it is within tol; test y as an infeasibility certificate; Newton direction
 // on the free set; test the direction as a certificate; unit step or exact line search, capped.
@@ -411,13 +494,13 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
   }
 
   aswNum y[QP_MAXK], z[QP_MAXN], aa[QP_MAXN], act[QP_MAXN], r[QP_MAXK], g[QP_MAXK], d[QP_MAXK];
-  aswNum s[QP_MAXN], H[QP_MAXK * QP_MAXK], ray[QP_MAXK];
+  aswNum s[QP_MAXN], H[QP_MAXK * QP_MAXK], ray[QP_MAXK], ap[QP_MAXN], yt[QP_MAXK];
   for (int j = 0; j < k; j++)
     y[j] = isfinite(nu[j]) ? nu[j] : 0.0;
   const aswNum wabs = rowAbsMax(W, n, k), scale = maxd(normInf(b, k), c * wabs);
   const aswNum tolr = opt->tol * scale, nu0 = wabs > 0 ? c * n / wabs : 1.0;
   aswSolveStatus status = ASW_SOLVE_MAXITER;
-  int it = 0, has_ray = 0;
+  int it = 0, has_ray = 0, polished = 0;
   aswNum res = 0;
 
   for (;;) {
@@ -431,6 +514,15 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
     res = normInf(r, k);
     if (res <= tolr) {
       status = ASW_SOLVE_OPTIMAL;
+      break;
+    }
+    // (S6, polish) an iteration this long is on a degenerate problem: try the free set directly.
+    if (it >= QP_POLISH_AFTER && qpPolish(ap, yt, aa, y, act, W, b, c, n, k, tolr)) {
+      memcpy(aa, ap, sizeof(aswNum) * (size_t)n);
+      memcpy(y, yt, sizeof(aswNum) * (size_t)k);
+      residualWab(r, W, aa, b, n, k);
+      res = normInf(r, k);
+      status = ASW_SOLVE_OPTIMAL, polished = 1;
       break;
     }
     if (it >= opt->maxiter) break;
@@ -451,7 +543,7 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
       break;
     }
     // (S6) unit step if it gives sufficient ascent, else the exact line search; then the cap.
-    aswNum t = 1, zt[QP_MAXN], yt[QP_MAXK];
+    aswNum t = 1, zt[QP_MAXN];
     const aswNum tcap = stepCap(y, d, nu0, k);
     for (int i = 0; i < n; i++)
       zt[i] = z[i] + s[i];
@@ -478,6 +570,7 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
   memcpy(a, aa, sizeof(aswNum) * (size_t)n);
   memcpy(nu, y, sizeof(aswNum) * (size_t)k);
   fillInfo(info, status, it, res, scale, aa, c, n, has_ray ? ray : NULL, k);
+  if (info) info->polished = polished;
   return ASW_OK;
 }
 

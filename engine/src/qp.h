@@ -123,6 +123,7 @@ typedef struct aswQpInfo_ {
   aswNum residual;            // |W a - b|_inf of the returned a [units of b]
   aswNum scale;               // max(|b|_inf, c max_j sum_i |W_ji|) [units of b]
   int nfree, nlower, nupper;  // muscles strictly inside, at 0, at the ceiling
+  int polished;               // OPTIMAL by the free-set polish (docs/solvers.md, S6)
   aswNum ray[ASW_QP_MAXK];    // INFEASIBLE: y with b.y > max{(W a).y : 0 <= a <= c}
                               // (|y|_inf = 1), a certificate; zero otherwise
 } aswQpInfo;

@@ -782,6 +782,59 @@ Test(qp, qp_boundary) {
          medianInt(itf, nface));
 }
 
+// Loads on a face of Z whose dual solutions lie far out: columns 0..2 span the face (orthogonal
+// to its normal y), column 3 is tilted off it by only tilt |w_3| and sits at the ceiling, so a
+// dual vector reaches w_3 . nu >= c only at |nu| ~ c / tilt. The Newton iterates' residual
+// stalls there at the rounding of W^T nu; the free-set polish (docs/solvers.md, S6) finishes.
+Test(qp, qp_far_dual_face) {
+  Rng rng = {4242};
+  const double tilts[] = {1e-2, 1e-3, 1e-4};
+  int npol = 0, maxit = 0;
+  double kmax = 0, numax = 0;
+  for (int t = 0; t < 150; t++) {
+    Prob p;
+    genProblem(&rng, &p, 24, 2 + t % 3, 1.0);
+    double y[ASW_QP_MAXK], yy = 0;
+    for (int j = 0; j < p.k; j++)
+      y[j] = rngRange(&rng, -1, 1), yy += y[j] * y[j];
+    for (int i = 0; i < 4; i++) {
+      double s = 0, wn = 0;
+      for (int j = 0; j < p.k; j++)
+        s += p.W[j * p.n + i] * y[j];
+      for (int j = 0; j < p.k; j++) {
+        p.W[j * p.n + i] -= s / yy * y[j];
+        wn += p.W[j * p.n + i] * p.W[j * p.n + i];
+      }
+      if (i == 3) {  // tilt |w_3| along y/|y|: w_3 . y/|y| = tilt |w_3|
+        for (int j = 0; j < p.k; j++)
+          p.W[j * p.n + 3] += tilts[t % 3] * sqrt(wn) * y[j] / sqrt(yy);
+      }
+    }
+    for (int i = 0; i < p.n; i++) {
+      double s = 0;
+      for (int j = 0; j < p.k; j++)
+        s += p.W[j * p.n + i] * y[j];
+      p.atrue[i] = i < 3 ? rngRange(&rng, 0.1, 0.9) : (s > 0 ? p.c : 0);
+    }
+    mulW(p.b, p.W, p.atrue, p.n, p.k);
+    double a[ASW_QP_MAXN], nu[ASW_QP_MAXK] = {0};
+    aswQpInfo info;
+    aswu_qpSolve(a, nu, &info, p.W, p.b, p.c, p.n, p.k, NULL);
+    cr_assert_eq(info.status, ASW_SOLVE_OPTIMAL, "problem %d (tilt %g): %s after %d iterations",
+                 t, tilts[t % 3], aswu_solveStatusName(info.status), info.iterations);
+    Kkt kk = kktCheck(&p, a, a, nu);
+    kmax = fmax(kmax, kktMax(kk));
+    cr_assert(kktMax(kk) <= 1e-9, "problem %d (tilt %g, %s): KKT %.3g", t, tilts[t % 3],
+              info.polished ? "polished" : "not polished", kktMax(kk));
+    npol += info.polished;
+    numax = fmax(numax, normInfT(nu, p.k));
+    if (info.iterations > maxit) maxit = info.iterations;
+  }
+  report("qp far-dual faces: 150 optimal (max %d iterations, max |nu| %.2g), %d by the polish, "
+         "max KKT %.2e", maxit, numax, npol, kmax);
+  cr_assert(npol > 0, "no problem needed the polish: the test no longer exercises it");
+}
+
 Test(qp, qp_degenerate_W) {
   Rng rng = {555};
   double kmax = 0, dsl = 0;
