@@ -257,10 +257,14 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
   // Three passes over the muscles rather than one: each pass's iterations are short and
   // independent, so the square roots, divisions and exponentials of different muscles overlap
   // (in one long pass each muscle's chain of them ran alone).
-  // 1. Paths, lengths and lengthening velocities.
+  // 1. Paths, lengths and lengthening velocities, in three loops: the end points with the
+  // unnormalized direction and the velocity difference of the ends; the lengths and their
+  // reciprocals alone (a loop of square roots and divisions that the compiler vectorizes,
+  // where each muscle's chain of them ran on its own); then the unit vectors and rates.
+  aswNum dvel[ASW_MAXMUS][3], ilen[ASW_MAXMUS];
   for (int i = 0; i < n; i++) {
     aswMusPath* mp = &P->paths[i];
-    aswm_path(m, &P->k.b, i, mp);
+    aswm_ends(m, &P->k.b, i, mp);
     aswNum v[2][3] = {{0, 0, 0}, {0, 0, 0}};
     for (int end = 0; end < 2; end++) {
       const int b = m->mus[i].body[end];
@@ -268,10 +272,19 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
       aswu_cross3(v[end], f->omega[b], mp->p[end]);
       aswu_add3(v[end], v[end], vb[b]);
     }
-    aswNum dv[3];
-    aswu_sub3(dv, v[1], v[0]);
-    P->length[i] = mp->l;
-    P->vel[i] = aswu_dot3(mp->e, dv);
+    aswu_sub3(dvel[i], v[1], v[0]);
+    P->length[i] = aswu_dot3(mp->e, mp->e);  // squared, for the loop below
+  }
+  for (int i = 0; i < n; i++) {
+    const aswNum l = sqrt(P->length[i]);
+    P->length[i] = l;
+    ilen[i] = 1 / l;
+  }
+  for (int i = 0; i < n; i++) {
+    aswMusPath* mp = &P->paths[i];
+    mp->l = P->length[i];
+    if (mp->l > 0) aswu_scl3(mp->e, mp->e, ilen[i]);  // a zero length keeps e = 0
+    P->vel[i] = aswu_dot3(mp->e, dvel[i]);
   }
   // 2. Forces: the curves of Eq. 7.
   const aswNum ivs = 1 / m->vel_scale;

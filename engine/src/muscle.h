@@ -42,18 +42,37 @@ static inline aswNum aswm_f3(aswNum x) {
   return 1.3 * aswf_atan2(0.1 * d8 * d2, 1.0);
 }
 
+// End `end` of muscle i at body poses b, into three scalars.
+static inline void aswm_end(const aswModel* m, const aswBodies* b, int i, int end, aswNum* x,
+                            aswNum* y, aswNum* z) {
+  const aswNum* pt = m->mus[i].point[end];
+  const int body = m->mus[i].body[end];
+  if (body < 0) {
+    *x = pt[0], *y = pt[1], *z = pt[2];
+  } else {
+    const aswNum* R = b->R[body];
+    const aswNum* o = b->pos[body];
+    *x = R[0] * pt[0] + R[1] * pt[1] + R[2] * pt[2] + o[0];
+    *y = R[3] * pt[0] + R[4] * pt[1] + R[5] * pt[2] + o[1];
+    *z = R[6] * pt[0] + R[7] * pt[1] + R[8] * pt[2] + o[2];
+  }
+}
+
+// End points of muscle i at body poses b, and mp->e = p1 - p0 not yet normalized (mp->l is
+// not set). In scalars, each stored once: reading just-stored parts of mp->p back as wider
+// loads (as the vectorized subtraction did) stalls on store forwarding.
+static inline void aswm_ends(const aswModel* m, const aswBodies* b, int i, aswMusPath* mp) {
+  aswNum x0, y0, z0, x1, y1, z1;
+  aswm_end(m, b, i, 0, &x0, &y0, &z0);
+  aswm_end(m, b, i, 1, &x1, &y1, &z1);
+  mp->p[0][0] = x0, mp->p[0][1] = y0, mp->p[0][2] = z0;
+  mp->p[1][0] = x1, mp->p[1][1] = y1, mp->p[1][2] = z1;
+  mp->e[0] = x1 - x0, mp->e[1] = y1 - y0, mp->e[2] = z1 - z0;
+}
+
 // Path of muscle i at body poses b.
 static inline void aswm_path(const aswModel* m, const aswBodies* b, int i, aswMusPath* mp) {
-  for (int end = 0; end < 2; end++) {
-    const int body = m->mus[i].body[end];
-    if (body < 0) {
-      aswu_copy3(mp->p[end], m->mus[i].point[end]);
-    } else {
-      aswu_mulMatVec3(mp->p[end], b->R[body], m->mus[i].point[end]);
-      aswu_add3(mp->p[end], mp->p[end], b->pos[body]);
-    }
-  }
-  aswu_sub3(mp->e, mp->p[1], mp->p[0]);
+  aswm_ends(m, b, i, mp);
   mp->l = aswu_normalize3(mp->e);
 }
 
