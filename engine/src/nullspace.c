@@ -6,18 +6,26 @@
 
 #define NullSpace aswNullSpace
 // Solve G_B y = b (b indexed by G's rows); y[k] belongs to coordinate cols[k].
+// Written out for the 5 x 5 basis (static_assert below) in named scalars: with the loops, the
+// vectorizer read each just-stored entry back from memory as part of a wider load, which
+// stalls on store forwarding, at every step of the chain (4 % of the frame time).
 void aswn_solveB(const NullSpace* ns, const aswNum b[ASW_NGRIP], aswNum y[ASW_NGRIP]) {
-  for (int i = 0; i < ASW_NGRIP; i++) {
-    aswNum s = b[ns->rows[i]];
-    for (int j = 0; j < i; j++) s -= ns->W[i][j] * y[j];
-    y[i] = s;
-  }
-  for (int i = ASW_NGRIP - 1; i >= 0; i--) {
-    aswNum s = y[i];
-    for (int j = i + 1; j < ASW_NGRIP; j++) s -= ns->W[i][j] * y[j];
-    y[i] = s * ns->invd[i];
-  }
+  const aswNum(*W)[ASW_NDOF] = ns->W;
+  const int* r = ns->rows;
+  // L y = b (unit lower triangle), then U y = y.
+  const aswNum t0 = b[r[0]];
+  const aswNum t1 = b[r[1]] - W[1][0] * t0;
+  const aswNum t2 = b[r[2]] - W[2][0] * t0 - W[2][1] * t1;
+  const aswNum t3 = b[r[3]] - W[3][0] * t0 - W[3][1] * t1 - W[3][2] * t2;
+  const aswNum t4 = b[r[4]] - W[4][0] * t0 - W[4][1] * t1 - W[4][2] * t2 - W[4][3] * t3;
+  const aswNum u4 = t4 * ns->invd[4];
+  const aswNum u3 = (t3 - W[3][4] * u4) * ns->invd[3];
+  const aswNum u2 = (t2 - W[2][3] * u3 - W[2][4] * u4) * ns->invd[2];
+  const aswNum u1 = (t1 - W[1][2] * u2 - W[1][3] * u3 - W[1][4] * u4) * ns->invd[1];
+  const aswNum u0 = (t0 - W[0][1] * u1 - W[0][2] * u2 - W[0][3] * u3 - W[0][4] * u4) * ns->invd[0];
+  y[0] = u0, y[1] = u1, y[2] = u2, y[3] = u3, y[4] = u4;
 }
+_Static_assert(ASW_NGRIP == 5, "aswn_solveB is written out for five grip equations");
 
 aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
   memcpy(ns->W, G, sizeof(ns->W));
@@ -85,19 +93,24 @@ aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
 
 // Multipliers from the basic rows: G_B^T lambda = -grad_B.
 void aswn_multipliers(const NullSpace* ns, const aswNum grad[ASW_NDOF], aswNum lam[ASW_NGRIP]) {
-  aswNum w[ASW_NGRIP];
-  // U^T w = -grad_B (forward), then L^T v = w (backward); lambda[rows[i]] = v[i].
-  for (int i = 0; i < ASW_NGRIP; i++) {
-    aswNum s = -grad[ns->cols[i]];
-    for (int j = 0; j < i; j++) s -= ASWN_LU(ns, j, i) * w[j];
-    w[i] = s * ns->invd[i];
-  }
-  for (int i = ASW_NGRIP - 1; i >= 0; i--) {
-    aswNum s = w[i];
-    for (int j = i + 1; j < ASW_NGRIP; j++) s -= ASWN_LU(ns, j, i) * w[j];
-    w[i] = s;
-  }
-  for (int i = 0; i < ASW_NGRIP; i++) lam[ns->rows[i]] = w[i];
+  // U^T w = -grad_B (forward), then L^T v = w (backward); lambda[rows[i]] = v[i]. Written out
+  // like aswn_solveB, for the same reason.
+  const aswNum(*W)[ASW_NDOF] = ns->W;
+  const int* c = ns->cols;
+  const aswNum* id = ns->invd;
+  const aswNum w0 = -grad[c[0]] * id[0];
+  const aswNum w1 = (-grad[c[1]] - W[0][1] * w0) * id[1];
+  const aswNum w2 = (-grad[c[2]] - W[0][2] * w0 - W[1][2] * w1) * id[2];
+  const aswNum w3 = (-grad[c[3]] - W[0][3] * w0 - W[1][3] * w1 - W[2][3] * w2) * id[3];
+  const aswNum w4 =
+      (-grad[c[4]] - W[0][4] * w0 - W[1][4] * w1 - W[2][4] * w2 - W[3][4] * w3) * id[4];
+  const aswNum v4 = w4;
+  const aswNum v3 = w3 - W[4][3] * v4;
+  const aswNum v2 = w2 - W[3][2] * v3 - W[4][2] * v4;
+  const aswNum v1 = w1 - W[2][1] * v2 - W[3][1] * v3 - W[4][1] * v4;
+  const aswNum v0 = w0 - W[1][0] * v1 - W[2][0] * v2 - W[3][0] * v3 - W[4][0] * v4;
+  const int* r = ns->rows;
+  lam[r[0]] = v0, lam[r[1]] = v1, lam[r[2]] = v2, lam[r[3]] = v3, lam[r[4]] = v4;
 }
 
 // A step with G p = -g that moves only the basic coordinates.
