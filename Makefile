@@ -17,16 +17,19 @@ CXX      ?= g++
 OPT      ?= -O2
 # The engine and the geometry kernels (the per-frame work) are built with more optimization.
 # -fno-math-errno lets sqrt and friends compile to single instructions; nothing reads errno.
-# Neither flag reassociates floating-point arithmetic: results are those of -O2.
-KERNEL_OPT ?= -O3 -fno-math-errno
-# Where the build machine has fused multiply-add (x86-64 processors since about 2013), the
-# kernels use it: a*b + c rounded once (-ffp-contract=fast; ISO C mode leaves it off) and the
-# three-operand AVX encoding, about 12 % off the per-frame time (docs/performance.md). Nothing
-# is reassociated; results differ from a baseline build in the last bits, and each build is
-# deterministic for any thread count. `make ISA=` builds for the x86-64 baseline.
+# -fno-trapping-math lets loops with selects be vectorized (the muscle curves); nothing
+# enables floating-point traps or reads the exception flags. None of these flags
+# reassociates arithmetic: results are those of -O2.
+KERNEL_OPT ?= -O3 -fno-math-errno -fno-trapping-math
+# Where the build machine has fused multiply-add and AVX2 (x86-64 processors since about
+# 2013-2015), the kernels use them: a*b + c rounded once (-ffp-contract=fast; ISO C mode
+# leaves it off), the three-operand encoding and 4-wide vectors, about 15 % off the
+# per-frame time (docs/performance.md). Nothing is reassociated; results differ from a
+# baseline build in the last bits, and each build is deterministic for any thread count.
+# `make ISA=` builds for the x86-64 baseline.
 ifeq ($(origin ISA),undefined)
-  ISA := $(shell echo | $(CC) -march=native -dM -E - 2>/dev/null | grep -q '__FMA__' && \
-           echo '-mfma -ffp-contract=fast')
+  ISA := $(shell echo | $(CC) -march=native -dM -E - 2>/dev/null | \
+           grep -c '__FMA__\|__AVX2__' | grep -qx 2 && echo '-mfma -mavx2 -ffp-contract=fast')
 endif
 SANITIZE ?=
 WERROR   ?=
@@ -137,6 +140,8 @@ endef
 $(foreach d,$(TEST_DIRS),$(eval $(call TEST_template,$(notdir $(patsubst %/,%,$(d))))))
 
 $(BUILD)/obj/tests/%.o: CFLAGS_ALL += -Itests/common -Iengine/src -Wno-missing-prototypes
+# The inline functions of engine/src/fastmath.h are tested as the engine compiles them.
+$(BUILD)/obj/tests/engine/test_fastmath.o: CFLAGS_ALL += $(KERNEL_OPT) $(ISA)
 
 $(BUILD)/obj/engine/%.o $(BUILD)/obj/geometry/%.o: CFLAGS_ALL += $(KERNEL_OPT) $(ISA)
 # The cockpit geometry shares the engine's sincos (engine/src/fastmath.h).

@@ -286,12 +286,18 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
     if (mp->l > 0) aswu_scl3(mp->e, mp->e, ilen[i]);  // a zero length keeps e = 0
     P->vel[i] = aswu_dot3(mp->e, dvel[i]);
   }
-  // 2. Forces: the curves of Eq. 7.
+  // 2. Forces: the curves of Eq. 7. f1 f2 have no branch and run over local arrays, a loop the
+  // compiler vectorizes; f3 (an atan with range reduction) in the scalar loop after it.
   const aswNum ivs = 1 / m->vel_scale;
+  aswNum xn[ASW_MAXMUS], vn[ASW_MAXMUS], f12[ASW_MAXMUS];
   for (int i = 0; i < n; i++) {
-    const aswNum x = P->length[i] / m->mus[i].l0, vn = P->vel[i] * ivs;
-    P->Fact[i] = m->mus[i].F0 * aswm_f1(x) * aswm_f2(vn);
-    P->Fpas[i] = m->mus[i].F0 * aswm_f3(x);
+    xn[i] = P->length[i] / m->mus[i].l0;
+    vn[i] = P->vel[i] * ivs;
+  }
+  for (int i = 0; i < n; i++) f12[i] = aswm_f1(xn[i]) * aswm_f2(vn[i]);
+  for (int i = 0; i < n; i++) {
+    P->Fact[i] = m->mus[i].F0 * f12[i];
+    P->Fpas[i] = m->mus[i].F0 * aswm_f3(xn[i]);
   }
   // 3. Moment arms, the rows of W and the passive generalized forces.
   aswNum tpas[ASW_NDOF] = {0};

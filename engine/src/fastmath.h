@@ -127,24 +127,51 @@ static inline double aswf_asin(double x) {
   return aswf_atan2(x, sqrt((1 - x) * (1 + x)));
 }
 
-// exp(x): x = k ln2 + r with |r| <= ln2 / 2 (ln2 in two parts, k ln2hi exact), exp(r) from
-// fdlibm's rational form 1 + r + r c / (2 - c), then times 2^k built from its bits (for
-// |x| <= 700 the result and 2^k are normal numbers).
-static inline double aswf_exp(double x) {
-  if (!(fabs(x) <= 700)) return exp(x);  // also NaN and infinities
+// exp(x) = 2^k y: x = k ln2 + r with |r| <= ln2 / 2 (ln2 in two parts, k ln2hi exact), y =
+// exp(r) from fdlibm's rational form 1 + r + r c / (2 - c). Returns y, k in *kn (integral),
+// for |x| <= 709.
+static inline double aswf_expReduce(double x, double* kn) {
   const double invln2 = 1.44269504088896338700e+00, toint = 6755399441055744.0;
   const double ln2hi = 6.93147180369123816490e-01, ln2lo = 1.90821492927058770002e-10;
   const double P1 = 1.66666666666666019037e-01, P2 = -2.77777777770155933842e-03,
                P3 = 6.61375632143793436117e-05, P4 = -1.65339022054652515390e-06,
                P5 = 4.13813679705723846039e-08;
-  double kn = (x * invln2 + toint) - toint;
-  double hi = x - kn * ln2hi, lo = kn * ln2lo, r = hi - lo;
-  double t = r * r, c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
-  double y = 1 - ((lo - (r * c) / (2 - c)) - hi);
+  const double k = (x * invln2 + toint) - toint;
+  const double hi = x - k * ln2hi, lo = k * ln2lo, r = hi - lo;
+  const double t = r * r, c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
+  *kn = k;
+  return 1 - ((lo - (r * c) / (2 - c)) - hi);
+}
+
+// exp(x): aswf_expReduce, then times 2^k built from its bits (for |x| <= 700 the result and
+// 2^k are normal numbers); libm outside.
+static inline double aswf_exp(double x) {
+  if (!(fabs(x) <= 700)) return exp(x);  // also NaN and infinities
+  double kn;
+  const double y = aswf_expReduce(x, &kn);
   uint64_t bits = (uint64_t)((int64_t)kn + 1023) << 52;
   double scale;
   memcpy(&scale, &bits, sizeof(scale));
   return y * scale;
+}
+
+// exp(x) for x <= 700 by the same kernel but without a branch, for loops that the compiler
+// vectorizes (the muscle curves): x below -708 gives 0 (libm: below 3.3e-308, the subnormal
+// range), NaN gives NaN; above 700 the result is exp(700). 2^k comes from the bits of
+// k + 1023 + 1.5 2^52, whose low bits hold k + 1023 (no conversion to an integer, which the
+// vector units lack for doubles).
+static inline double aswf_expFlat(double x) {
+  const double xc = x < -708 ? -708 : (x > 700 ? 700 : x);  // NaN passes (both tests false)
+  double kn;
+  const double y = aswf_expReduce(xc, &kn);
+  const double sh = kn + (6755399441055744.0 + 1023);
+  uint64_t bits;
+  memcpy(&bits, &sh, sizeof(bits));
+  bits <<= 52;
+  double scale;
+  memcpy(&scale, &bits, sizeof(scale));
+  const double v = y * scale;
+  return x < -708 ? 0.0 : v;
 }
 
 #endif  // ASW_FASTMATH_H

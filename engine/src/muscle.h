@@ -16,22 +16,23 @@ typedef struct aswMusPath_ {
   aswNum l;        // length [m]
 } aswMusPath;
 
-// The curves of Eq. 7 (asw_f1..3 of armsweep.h), inline for the per-frame muscle loop.
+// The curves of Eq. 7 (asw_f1..3 of armsweep.h), inline for the per-frame muscle loop. f1 and
+// f2 have no branch (aswf_expFlat, selects), so that the loop over the muscles is vectorized.
 static inline aswNum aswm_f1(aswNum x) {
   // exp(-40 (x - 0.95)^4 + (x - 0.95)^2); peak 1 at x = 0.95.
   aswNum d = x - 0.95, d2 = d * d;
-  return aswf_exp(-40 * d2 * d2 + d2);
+  return aswf_expFlat(-40 * d2 * d2 + d2);
 }
 
 static inline aswNum aswm_f2(aswNum v) {
   // 1.6 - 1.6 exp(-1.1 / (1 - v)^4 + 0.1 / (1 - v)^2), v > 0 lengthening. The raw formula is
   // singular at v = 1 (its limit from below is 1.6) and, being even in (1 - v), falls again
-  // beyond it; it also dips below 0 for v < -3.7. Kept: 1.6 for v >= 1 and max(0, raw)
-  // below, continuous and non-decreasing everywhere (docs/model.md).
-  if (!(v < 1)) return 1.6;
-  aswNum u = 1 - v, r = 1 / (u * u);  // one division for both powers
-  aswNum f = 1.6 - 1.6 * aswf_exp((-1.1 * r + 0.1) * r);
-  return f > 0 ? f : 0;
+  // beyond it; it also dips below 0 for v < -3.7. Kept: 1.6 for v >= 1 (and NaN) and
+  // max(0, raw) below, continuous and non-decreasing everywhere (docs/model.md).
+  aswNum u = 1 - v, r = 1 / (u * u);  // one division for both powers; inf at v = 1, unused
+  aswNum f = 1.6 - 1.6 * aswf_expFlat((-1.1 * r + 0.1) * r);
+  f = f > 0 ? f : 0;
+  return v < 1 ? f : 1.6;
 }
 
 static inline aswNum aswm_f3(aswNum x) {

@@ -317,9 +317,11 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
     // and saves two evaluations per iteration.
     aswNum B[4], T[4];
     // A carried-over curvature that does not converge within two steps is refreshed.
+    int haveGl = 0;  // gl holds the Lagrangian gradient at e
     if (!haveP || lastStep > 1e-3 || (it >= 2 && !fresh)) {
       fresh = 1;
       lagGrad(&e, lam, gl);
+      haveGl = 1;
       for (int j = 0; j < 2; j++) {
         aswPose pj = *p;
         aswNum dz[ASW_NDOF];
@@ -365,7 +367,7 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
       // |p_y|, which the predictor keeps small. Saves the evaluation below.
       carriedCross(P, T, py, rgc);
     } else if (it == 0 && pyn > 1e-13 && pyn < 1e-2) {
-      if (!(!haveP || lastStep > 1e-3)) lagGrad(&e, lam, gl);
+      if (!haveGl) lagGrad(&e, lam, gl);
       aswPose pj = *p;
       aswk_step(&pj, py);
       evaluate(m, tg, &pj, &ep, 1);

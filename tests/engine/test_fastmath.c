@@ -153,3 +153,41 @@ Test(fastmath, exp_against_libm) {
               worst, at);
   cr_assert(worst <= 1.0, "exp off by %.2f ulp at %.17g", worst, at);
 }
+
+// The branch-free exp of the muscle curves, evaluated the way the engine does (a loop over an
+// array, which the kernel flags vectorize): libm to 1 ulp on [-708, 700], 0 below, NaN kept.
+Test(fastmath, exp_flat_against_libm) {
+  enum { N = 4096 };
+  static double x[N], y[N];
+  unsigned long long rng = 0x5eedf00au;
+  double worst = 0, at = 0;
+  int n = 0;
+  for (int rep = 0; rep < 100; rep++) {
+    for (int i = 0; i < N; i++) {
+      x[i] = rep < 50   ? uniform(&rng, -4, 0.1)
+             : rep < 90 ? uniform(&rng, -700, 700)
+                        : copysign(700 - pow(10, -uniform(&rng, -2, 12)), uniform(&rng, -1, 1));
+    }
+    for (int i = 0; i < N; i++) y[i] = aswf_expFlat(x[i]);
+    for (int i = 0; i < N; i++, n++) {
+      double e = ulps(y[i], exp(x[i]));
+      if (e > worst) worst = e, at = x[i];
+    }
+  }
+  const double sp[] = {0.0,          -0.0, 1,   -1,   1e-300, -1e-300,
+                       0.5 * M_LN2, -0.5 * M_LN2, 700, -700, -705,   -708};
+  for (unsigned i = 0; i < sizeof(sp) / sizeof(sp[0]); i++, n++) {
+    double e = ulps(aswf_expFlat(sp[i]), exp(sp[i]));
+    if (e > worst) worst = e, at = sp[i];
+  }
+  const double below[] = {-708.01, -745.2, -1e8, -HUGE_VAL};
+  for (unsigned i = 0; i < sizeof(below) / sizeof(below[0]); i++) {
+    cr_assert(aswf_expFlat(below[i]) == 0, "expFlat(%g) = %g, not 0", below[i],
+              aswf_expFlat(below[i]));
+  }
+  cr_assert(isnan(aswf_expFlat(NAN)));
+  cr_assert(aswf_expFlat(1e8) == aswf_expFlat(700) && aswf_expFlat(700) == exp(700));
+  cr_log_info("aswf_expFlat: %d arguments, largest difference from libm %.2f ulp (x = %.17g)",
+              n, worst, at);
+  cr_assert(worst <= 1.0, "expFlat off by %.2f ulp at %.17g", worst, at);
+}
