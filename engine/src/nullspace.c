@@ -63,31 +63,41 @@ aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
     }
   }
   // Null-space basis: free coordinate = 1, basic ones from U_B y = -U_free (the elimination
-  // has already been applied to the free columns); then orthonormalize.
+  // has already been applied to the free columns); then Gram-Schmidt. In scalars, each entry
+  // of Z stored once (scattered through cols) and never read back: the loops over Z stalled
+  // on store forwarding.
+  aswNum(*W)[ASW_NDOF] = ns->W;
+  const aswNum* id = ns->invd;
+  aswNum a[ASW_NGRIP], b[ASW_NGRIP];  // the two columns' basic parts
   for (int c = 0; c < 2; c++) {
-    aswNum y[ASW_NGRIP];
-    for (int i = ASW_NGRIP - 1; i >= 0; i--) {
-      aswNum s = -ns->W[i][ASW_NGRIP + c];
-      for (int j = i + 1; j < ASW_NGRIP; j++) s -= ns->W[i][j] * y[j];
-      y[i] = s * ns->invd[i];
-    }
-    for (int i = 0; i < ASW_NDOF; i++) ASWN_Z(ns, i, c) = 0;
-    for (int k = 0; k < ASW_NGRIP; k++) ASWN_Z(ns, ns->cols[k], c) = y[k];
-    ASWN_Z(ns, ns->cols[ASW_NGRIP + c], c) = 1;
+    const int f = ASW_NGRIP + c;
+    const aswNum y4 = -W[4][f] * id[4];
+    const aswNum y3 = (-W[3][f] - W[3][4] * y4) * id[3];
+    const aswNum y2 = (-W[2][f] - W[2][3] * y3 - W[2][4] * y4) * id[2];
+    const aswNum y1 = (-W[1][f] - W[1][2] * y2 - W[1][3] * y3 - W[1][4] * y4) * id[1];
+    const aswNum y0 = (-W[0][f] - W[0][1] * y1 - W[0][2] * y2 - W[0][3] * y3 - W[0][4] * y4) * id[0];
+    aswNum* y = c == 0 ? a : b;
+    y[0] = y0, y[1] = y1, y[2] = y2, y[3] = y3, y[4] = y4;
   }
-  aswNum n0 = 0, d01 = 0, n1 = 0;
-  for (int i = 0; i < ASW_NDOF; i++) n0 += ASWN_Z(ns, i, 0) * ASWN_Z(ns, i, 0);
-  n0 = 1 / sqrt(n0);
-  for (int i = 0; i < ASW_NDOF; i++) {
-    ASWN_Z(ns, i, 0) *= n0;
-    d01 += ASWN_Z(ns, i, 0) * ASWN_Z(ns, i, 1);
+  // z0 = (a, 1, 0) / |(a, 1, 0)|; z1 = w / |w|, w = (b, 0, 1) - (z0 . (b, 0, 1)) z0 (entries in
+  // the order of cols).
+  aswNum saa = 1, sab = 0;
+  for (int k = 0; k < ASW_NGRIP; k++) saa += a[k] * a[k], sab += a[k] * b[k];
+  const aswNum n0 = 1 / sqrt(saa), d = sab * n0 * n0;  // w = (b, 0, 1) - d (a, 1, 0)
+  aswNum sww = 1 + d * d;
+  for (int k = 0; k < ASW_NGRIP; k++) {
+    b[k] -= d * a[k];
+    sww += b[k] * b[k];
   }
-  for (int i = 0; i < ASW_NDOF; i++) {
-    ASWN_Z(ns, i, 1) -= d01 * ASWN_Z(ns, i, 0);
-    n1 += ASWN_Z(ns, i, 1) * ASWN_Z(ns, i, 1);
+  const aswNum n1 = 1 / sqrt(sww);
+  for (int k = 0; k < ASW_NGRIP; k++) {
+    ASWN_Z(ns, ns->cols[k], 0) = a[k] * n0;
+    ASWN_Z(ns, ns->cols[k], 1) = b[k] * n1;
   }
-  n1 = 1 / sqrt(n1);
-  for (int i = 0; i < ASW_NDOF; i++) ASWN_Z(ns, i, 1) *= n1;
+  ASWN_Z(ns, ns->cols[ASW_NGRIP], 0) = n0;
+  ASWN_Z(ns, ns->cols[ASW_NGRIP], 1) = -d * n1;
+  ASWN_Z(ns, ns->cols[ASW_NGRIP + 1], 0) = 0;
+  ASWN_Z(ns, ns->cols[ASW_NGRIP + 1], 1) = n1;
   return umax > 0 ? umin / umax : 0;
 }
 
