@@ -34,6 +34,13 @@
 // Newton iterations after which the primal polish (S7) is tried at each iteration; the
 // pipeline's problems take 1-6.
 #define QP_POLISH_AFTER 8
+// Distance past a bound, relative to c, at which a polished activation is clipped to it
+// (rounding) rather than rejected.
+#define QP_POLISH_BOUND 1e-12
+// Tolerance of the polish's sign test on the bound columns, relative to c: w_i . y >= c - tol
+// at the ceiling, <= tol at zero (at a degenerate vertex a bound column's w_i . y is c or 0 up
+// to rounding).
+#define QP_POLISH_SIGN 1e-9
 
 const char* aswu_solveStatusName(aswSolveStatus s) {
   switch (s) {
@@ -405,9 +412,10 @@ static aswNum lineSearchQuad(const aswNum* z, const aswNum* s, aswNum rho0, aswN
 // r = W a - b, a_F -= W_F^T l and y -= l with (W_F W_F^T) l = r when F has at least k
 // columns; else a_F -= e with (W_F^T W_F) e = W_F^T r (a_F is then fixed by W a = b) and
 // y += W_F m with (W_F^T W_F) m = a_F - W_F^T y. Two passes, the second refining the first.
-// (ap, yp) is accepted when it satisfies the optimality conditions: a_F within [0, c], the
-// residual within tolr, W_F^T yp = a_F by construction, and every bound column on its side
-// (w_i . yp >= c at the ceiling, <= 0 at zero). Returns 1 then.
+// (ap, yp) is accepted when it satisfies the optimality conditions: a_F within [0, c] (up to
+// QP_POLISH_BOUND c of rounding, then clipped), the residual within tolr, W_F^T yp = a_F by
+// construction, and every bound column on its side (w_i . yp >= c at the ceiling, <= 0 at
+// zero, to QP_POLISH_SIGN c). Returns 1 then. Also tried when no step moves the iterate.
 static int qpPolish(aswNum* ap, aswNum* yp, const aswNum* a, const aswNum* y, const aswNum* act,
                     const aswNum* W, const aswNum* b, aswNum c, int n, int k, aswNum tolr) {
   int F[QP_MAXN], nf = 0;
@@ -463,8 +471,10 @@ static int qpPolish(aswNum* ap, aswNum* yp, const aswNum* a, const aswNum* y, co
       for (int f = 0; f < nf; f++) yp[j] += W[j * n + F[f]] * v[f];
     }
   }
+  const aswNum eb = QP_POLISH_BOUND * c, es = QP_POLISH_SIGN * c;
   for (int f = 0; f < nf; f++) {
-    if (!(ap[F[f]] >= 0 && ap[F[f]] <= c)) return 0;
+    if (!(ap[F[f]] >= -eb && ap[F[f]] <= c + eb)) return 0;
+    ap[F[f]] = clip(ap[F[f]], 0, c);  // rounding past a bound
   }
   residualWab(r, W, ap, b, n, k);
   if (!(normInf(r, k) <= tolr)) return 0;
@@ -472,7 +482,7 @@ static int qpPolish(aswNum* ap, aswNum* yp, const aswNum* a, const aswNum* y, co
     if (act[i] != 0) continue;
     aswNum zi = 0;
     for (int j = 0; j < k; j++) zi += W[j * n + i] * yp[j];
-    if (a[i] > 0 ? !(zi >= c) : !(zi <= 0)) return 0;
+    if (a[i] > 0 ? !(zi >= c - es) : !(zi <= es)) return 0;
   }
   return 1;
 }
@@ -561,6 +571,16 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
       yt[j] = yn;
     }
     if (!moved || !aswu_allFinite(yt, k)) {
+      // No step changes the iterate: the residual is at the rounding floor of W^T y. The free
+      // set's own solution may still be within the tolerance (S6, polish).
+      if (qpPolish(ap, yt, aa, y, act, W, b, c, n, k, tolr)) {
+        memcpy(aa, ap, sizeof(aswNum) * (size_t)n);
+        memcpy(y, yt, sizeof(aswNum) * (size_t)k);
+        residualWab(r, W, aa, b, n, k);
+        res = normInf(r, k);
+        status = ASW_SOLVE_OPTIMAL, polished = 1;
+        break;
+      }
       status = ASW_SOLVE_STALLED;
       break;
     }
