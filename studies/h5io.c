@@ -419,7 +419,8 @@ int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* 
             attrStr(f, "study_sha256", s->sha256) == 0 &&
             attrStr(f, "inputs_sha256", s->inputs_sha256) == 0 &&
             attrStr(f, "armsweep_version", asw_version()) == 0 &&
-            attrStr(f, "git_rev", asw_gitrev()) == 0 && attrStr(f, "written_utc", now) == 0;
+            attrStr(f, "git_rev", asw_gitrev()) == 0 &&
+            attrStr(f, "build_arith", asw_buildArith()) == 0 && attrStr(f, "written_utc", now) == 0;
   for (int i = 0; ok && i < nout; i++) {
     hsize_t dims[kMaxRank];
     int rank = shapeOf(s, &o[i], (hsize_t)count, dims);
@@ -615,6 +616,7 @@ static int writeProvenance(hid_t f, const aswsStudy* s, const aswsProv* p) {
   bad |= attrStr(f, "producer", prod);
   bad |= attrStr(f, "armsweep_version", asw_version());
   bad |= attrStr(f, "git_rev", asw_gitrev());
+  bad |= attrStr(f, "build_arith", asw_buildArith());
   bad |= attrStr(f, "hdf5_version", hv);
   bad |= attrStr(f, "nlopt_version", nv);
   bad |= attrStr(f, "libfyaml_version", fy_library_version());

@@ -663,6 +663,7 @@ static int writeManifest(Run* r, const char* prev_sha) {
   cJSON_AddStringToObject(j, "created_utc", now);
   cJSON_AddStringToObject(j, "armsweep_version", asw_version());
   cJSON_AddStringToObject(j, "git_rev", asw_gitrev());
+  cJSON_AddStringToObject(j, "build_arith", asw_buildArith());
   char* txt = cJSON_Print(j);
   cJSON_Delete(j);
   if (!txt) return -1;
@@ -769,6 +770,7 @@ static void sessionLine(Run* r, const char* state, int code) {
   cJSON_AddStringToObject(j, "command_line", r->o->command_line ? r->o->command_line : "");
   cJSON_AddStringToObject(j, "armsweep_version", asw_version());
   cJSON_AddStringToObject(j, "git_rev", asw_gitrev());
+  cJSON_AddStringToObject(j, "build_arith", asw_buildArith());
   cJSON_AddStringToObject(j, "host", host);
   cJSON_AddStringToObject(j, "study_sha256", r->s->sha256);
   char* txt = cJSON_PrintUnformatted(j);
@@ -884,6 +886,17 @@ static int openRunDir(Run* r, aswsRunReport* rep, int* lockfd) {
   int changed = strcmp(sha, r->s->sha256) != 0 || strcmp(ish, r->s->inputs_sha256) != 0;
   char old[80];
   snprintf(old, sizeof(old), "%s", sha);
+  // Another build may round differently (another revision, or the same one built with other
+  // arithmetic): the cases of the two sessions then agree to rounding, not bit for bit.
+  const char *rev = jstr(m, "git_rev"), *arith = jstr(m, "build_arith");
+  if (strcmp(rev, asw_gitrev()) != 0 || strcmp(arith, asw_buildArith()) != 0) {
+    snprintf(rep->warn, sizeof(rep->warn),
+             "this run was started by armsweep git %s (arithmetic: %s) and continued by git %s "
+             "(%s): the cases of the two builds agree to rounding, not bit for bit "
+             "(sessions.jsonl records which session computed what)",
+             rev[0] ? rev : "unknown", arith[0] ? arith : "not recorded", asw_gitrev(),
+             asw_buildArith());
+  }
   cJSON_Delete(m);
   if (changed && !o->force) {
     return fail(rep, 1,

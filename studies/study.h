@@ -310,6 +310,7 @@ typedef struct aswsRunReport_ {
   int64_t status_count[ASWS_NCASE_STATUS];
   int64_t filtered;                        // cases filtered by the reach envelope (not run)
   char msg[1024];                          // error message (on failure)
+  char warn[512];                          // warning for the user (resumed by another build)
 } aswsRunReport;
 
 // Exit codes of asws_run (docs/cli.md): 0 complete, 1 bad input, 2 I/O, 3 complete with

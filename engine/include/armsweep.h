@@ -55,6 +55,10 @@ typedef struct aswError_ {
 // Version string "MAJOR.MINOR.PATCH" and git revision of the build.
 const char* asw_version(void);
 const char* asw_gitrev(void);
+// The floating-point code generation of the engine's kernels: "fma avx2" (fused multiply-add,
+// a build on a machine that has it) or "baseline". Builds of the same revision with different
+// arithmetic agree to rounding, not bit for bit.
+const char* asw_buildArith(void);
 
 //------------------------------------------------------------------------------------------------
 // Sizes of the paper's model (Pennestri et al. 2007, Section 2.1)

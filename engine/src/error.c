@@ -27,6 +27,16 @@ const char* asw_gitrev(void) {
   return ASW_GITREV;
 }
 
+const char* asw_buildArith(void) {
+#if defined(__FMA__) && defined(__AVX2__)
+  return "fma avx2";
+#elif defined(__FMA__)
+  return "fma";
+#else
+  return "baseline";
+#endif
+}
+
 const char* asw_bodyName(int body) {
   static const char* const kNames[ASW_NBODY] = {"humerus", "ulna", "radius", "hand"};
   if (body == -1) return "trunk";

@@ -240,6 +240,7 @@ int cmd_run(int argc, char** argv) {
   aswsRunReport rep;
   int rc = asws_run(&s, &o, &rep);
   if (rep.msg[0]) cli_error("%s", rep.msg);
+  if (rep.warn[0]) fprintf(stderr, "armsweep: warning: %s\n", rep.warn);
   if (rep.signal) {
     fprintf(stderr,
             "interrupted by signal %d: %lld/%lld cases done, results written; resume with: "

@@ -190,7 +190,8 @@ int main(int argc, char** argv) {
     return CLI_EXIT_OK;
   }
   if (strcmp(argv[1], "--version") == 0) {
-    printf("armsweep %s (git %s)\n", asw_version(), asw_gitrev());
+    printf("armsweep %s (git %s, arithmetic %s)\n", asw_version(), asw_gitrev(),
+           asw_buildArith());
     return CLI_EXIT_OK;
   }
   const CliCommand* c = findCommand(argv[1]);

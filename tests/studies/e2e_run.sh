@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of `armsweep run`: -j1 and -j2 identical; 10 SIGKILLs at random moments,
 # each resumed, give the uninterrupted results; SIGINT exits 130 and resumes the same way;
-# a changed study is refused unless forced; info; pack. Exit 0 pass, 77 skip, else fail.
+# a changed study is refused unless forced; another build's resume warns; info; pack. Exit 0 pass, 77 skip, else fail.
 set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
 need_py h5py
@@ -79,6 +79,16 @@ sed 's/seed: 11/seed: 12/' "$STUDY" > "$T/changed.yaml"
 "$BIN" run "$T/changed.yaml" -o "$T/j1" --quiet 2> "$T/changed.err"; rc=$?
 [ "$rc" = 1 ] && grep -q "refusing" "$T/changed.err"; check $? "a changed study is refused (exit 1)"
 "$BIN" run "$T/changed.yaml" -o "$T/j1" --quiet --force; done_rc $?; check $? "--force continues it"
+
+# 5b. A run continued by another build (here: its manifest says other arithmetic) goes on with
+#     a warning; the same build's resume says nothing.
+"$BIN" run --resume "$T/j2" -j 2 --quiet 2> "$T/same.err"; done_rc $?; check $? "resume by the same build"
+! grep -q "warning" "$T/same.err"; check $? "the same build's resume gives no warning"
+cp -r "$T/j2" "$T/other"
+sed 's/"build_arith":[[:space:]]*"[^"]*"/"build_arith": "another"/' "$T/j2/manifest.json" > "$T/other/manifest.json"
+grep -q '"build_arith": "another"' "$T/other/manifest.json"; check $? "manifest edited for another build"
+"$BIN" run --resume "$T/other" -j 2 --quiet 2> "$T/other.err"; done_rc $?; check $? "resume by another build completes"
+grep -q "warning: this run was started by .*arithmetic: another" "$T/other.err"; check $? "another build's resume warns: $(head -c 160 "$T/other.err")"
 
 # 6. pack: one self-contained file with the same data.
 "$BIN" pack "$T/j2" "$T/packed.h5" 2>/dev/null; check $? "pack exits 0"
