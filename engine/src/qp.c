@@ -487,6 +487,18 @@ static int qpPolish(aswNum* ap, aswNum* yp, const aswNum* a, const aswNum* y, co
   return 1;
 }
 
+// qpPolish applied to (a, y) when it is accepted, with *res the new residual. Returns 1 then.
+static int polishInPlace(aswNum* a, aswNum* y, aswNum* res, const aswNum* act, const aswNum* W,
+                         const aswNum* b, aswNum c, int n, int k, aswNum tolr) {
+  aswNum ap[QP_MAXN], yp[QP_MAXK], r[QP_MAXK];
+  if (!qpPolish(ap, yp, a, y, act, W, b, c, n, k, tolr)) return 0;
+  memcpy(a, ap, sizeof(aswNum) * (size_t)n);
+  memcpy(y, yp, sizeof(aswNum) * (size_t)k);
+  residualWab(r, W, a, b, n, k);
+  *res = normInf(r, k);
+  return 1;
+}
+
 // The iteration (docs/solvers.md, S1-S6). Each pass: primal point a = clip(W^T y) and its
 // residual; stop if it is within tol; test y as an infeasibility certificate; Newton direction
 // on the free set; test the direction as a certificate; unit step or exact line search, capped.
@@ -504,7 +516,7 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
   }
 
   aswNum y[QP_MAXK], z[QP_MAXN], aa[QP_MAXN], act[QP_MAXN], r[QP_MAXK], g[QP_MAXK], d[QP_MAXK];
-  aswNum s[QP_MAXN], H[QP_MAXK * QP_MAXK], ray[QP_MAXK], ap[QP_MAXN], yt[QP_MAXK];
+  aswNum s[QP_MAXN], H[QP_MAXK * QP_MAXK], ray[QP_MAXK], yt[QP_MAXK];
   for (int j = 0; j < k; j++)
     y[j] = isfinite(nu[j]) ? nu[j] : 0.0;
   const aswNum wabs = rowAbsMax(W, n, k), scale = maxd(normInf(b, k), c * wabs);
@@ -527,11 +539,7 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
       break;
     }
     // (S6, polish) an iteration this long is on a degenerate problem: try the free set directly.
-    if (it >= QP_POLISH_AFTER && qpPolish(ap, yt, aa, y, act, W, b, c, n, k, tolr)) {
-      memcpy(aa, ap, sizeof(aswNum) * (size_t)n);
-      memcpy(y, yt, sizeof(aswNum) * (size_t)k);
-      residualWab(r, W, aa, b, n, k);
-      res = normInf(r, k);
+    if (it >= QP_POLISH_AFTER && polishInPlace(aa, y, &res, act, W, b, c, n, k, tolr)) {
       status = ASW_SOLVE_OPTIMAL, polished = 1;
       break;
     }
@@ -573,11 +581,7 @@ aswStatus aswu_qpSolve(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* W, 
     if (!moved || !aswu_allFinite(yt, k)) {
       // No step changes the iterate: the residual is at the rounding floor of W^T y. The free
       // set's own solution may still be within the tolerance (S6, polish).
-      if (qpPolish(ap, yt, aa, y, act, W, b, c, n, k, tolr)) {
-        memcpy(aa, ap, sizeof(aswNum) * (size_t)n);
-        memcpy(y, yt, sizeof(aswNum) * (size_t)k);
-        residualWab(r, W, aa, b, n, k);
-        res = normInf(r, k);
+      if (polishInPlace(aa, y, &res, act, W, b, c, n, k, tolr)) {
         status = ASW_SOLVE_OPTIMAL, polished = 1;
         break;
       }
