@@ -114,11 +114,20 @@ $(DEPS_STAMP): Makefile
 	@touch $@
 
 # --- build ---------------------------------------------------------------------------------------
-$(BUILD)/obj/%.o: %.c | $(DEPS_STAMP)
+# The objects depend on the flags they were compiled with ($(BUILD)/.flags, rewritten only when
+# they change): `make ISA=` or another OPT in an existing build directory rebuilds everything
+# instead of mixing arithmetic. The revision is compiled into error.o alone ($(BUILD)/.gitrev).
+FLAGS_NOW := $(CC) $(CXX) $(OPT) $(KERNEL_OPT) $(ISA) $(SANFLAGS) $(CFLAGS) $(CXXFLAGS)
+$(shell mkdir -p $(BUILD) && \
+  { [ "$$(cat $(BUILD)/.flags 2>/dev/null)" = '$(FLAGS_NOW)' ] || echo '$(FLAGS_NOW)' > $(BUILD)/.flags; } && \
+  { [ "$$(cat $(BUILD)/.gitrev 2>/dev/null)" = '$(GITREV)' ] || echo '$(GITREV)' > $(BUILD)/.gitrev; })
+$(BUILD)/obj/engine/src/error.o: $(BUILD)/.gitrev
+
+$(BUILD)/obj/%.o: %.c $(BUILD)/.flags | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS_ALL) -MMD -MP -c $< -o $@
 
-$(BUILD)/obj/%.o: %.cpp | $(DEPS_STAMP)
+$(BUILD)/obj/%.o: %.cpp $(BUILD)/.flags | $(DEPS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS_ALL) -MMD -MP -c $< -o $@
 
