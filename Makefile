@@ -23,8 +23,8 @@ OPT      ?= -O2
 KERNEL_OPT ?= -O3 -fno-math-errno -fno-trapping-math
 # Where the build machine has fused multiply-add and AVX2 (x86-64 processors since about
 # 2013-2015), the kernels use them: a*b + c rounded once (-ffp-contract=fast; ISO C mode
-# leaves it off), the three-operand encoding and 4-wide vectors, about 15 % off the
-# per-frame time (docs/performance.md). Nothing is reassociated; results differ from a
+# leaves it off), the three-operand encoding and 4-wide vectors: about 11 % off the
+# per-frame time by themselves (docs/performance.md). Nothing is reassociated; results differ from a
 # baseline build in the last bits, and each build is deterministic for any thread count.
 # `make ISA=` builds for the x86-64 baseline.
 ifeq ($(origin ISA),undefined)

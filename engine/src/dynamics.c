@@ -254,14 +254,15 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
     aswu_cross3(t, f->omega[b], P->k.b.pos[b]);
     aswu_sub3(vb[b], f->vel[b], t);
   }
-  // Three passes over the muscles rather than one: each pass's iterations are short and
+  // Several short loops over the muscles rather than one: each loop's iterations are short and
   // independent, so the square roots, divisions and exponentials of different muscles overlap
-  // (in one long pass each muscle's chain of them ran alone).
+  // (in one long loop each muscle's chain of them ran alone), and the plainest loops are
+  // vectorized.
   // 1. Paths, lengths and lengthening velocities, in three loops: the end points with the
   // unnormalized direction and the velocity difference of the ends; the lengths and their
-  // reciprocals alone (a loop of square roots and divisions that the compiler vectorizes,
-  // where each muscle's chain of them ran on its own); then the unit vectors and rates.
-  aswNum dvel[ASW_MAXMUS][3], ilen[ASW_MAXMUS];
+  // reciprocals alone (a loop of square roots and divisions that the compiler vectorizes);
+  // then the unit vectors and rates.
+  aswNum dvel[ASW_MAXMUS][3], len2[ASW_MAXMUS], ilen[ASW_MAXMUS];
   for (int i = 0; i < n; i++) {
     aswMusPath* mp = &P->paths[i];
     aswm_ends(m, &P->k.b, i, mp);
@@ -273,10 +274,10 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
       aswu_add3(v[end], v[end], vb[b]);
     }
     aswu_sub3(dvel[i], v[1], v[0]);
-    P->length[i] = aswu_dot3(mp->e, mp->e);  // squared, for the loop below
+    len2[i] = aswu_dot3(mp->e, mp->e);
   }
   for (int i = 0; i < n; i++) {
-    const aswNum l = sqrt(P->length[i]);
+    const aswNum l = sqrt(len2[i]);
     P->length[i] = l;
     ilen[i] = 1 / l;
   }

@@ -5,10 +5,24 @@
 #include <string.h>
 
 #define NullSpace aswNullSpace
-// Solve G_B y = b (b indexed by G's rows); y[k] belongs to coordinate cols[k].
-// Written out for the 5 x 5 basis (static_assert below) in named scalars: with the loops, the
-// vectorizer read each just-stored entry back from memory as part of a wider load, which
-// stalls on store forwarding, at every step of the chain (4 % of the frame time).
+_Static_assert(ASW_NGRIP == 5, "the null-space solves are written out for five grip equations");
+
+// u = U^-1 t for the factor's upper triangle (its inverse diagonal in id), written out in
+// scalars for the 5 x 5 basis: with loops, the vectorizer read each just-stored entry back
+// from memory as part of a wider load, which stalls on store forwarding at every step of the
+// chain.
+static inline void upperSolve(const aswNum (*W)[ASW_NDOF], const aswNum* id, aswNum t0,
+                              aswNum t1, aswNum t2, aswNum t3, aswNum t4, aswNum u[ASW_NGRIP]) {
+  const aswNum u4 = t4 * id[4];
+  const aswNum u3 = (t3 - W[3][4] * u4) * id[3];
+  const aswNum u2 = (t2 - W[2][3] * u3 - W[2][4] * u4) * id[2];
+  const aswNum u1 = (t1 - W[1][2] * u2 - W[1][3] * u3 - W[1][4] * u4) * id[1];
+  const aswNum u0 = (t0 - W[0][1] * u1 - W[0][2] * u2 - W[0][3] * u3 - W[0][4] * u4) * id[0];
+  u[0] = u0, u[1] = u1, u[2] = u2, u[3] = u3, u[4] = u4;
+}
+
+// Solve G_B y = b (b indexed by G's rows); y[k] belongs to coordinate cols[k]. Written out like
+// upperSolve, for the same reason (the loops cost 4 % of the frame time).
 void aswn_solveB(const NullSpace* ns, const aswNum b[ASW_NGRIP], aswNum y[ASW_NGRIP]) {
   const aswNum(*W)[ASW_NDOF] = ns->W;
   const int* r = ns->rows;
@@ -18,14 +32,8 @@ void aswn_solveB(const NullSpace* ns, const aswNum b[ASW_NGRIP], aswNum y[ASW_NG
   const aswNum t2 = b[r[2]] - W[2][0] * t0 - W[2][1] * t1;
   const aswNum t3 = b[r[3]] - W[3][0] * t0 - W[3][1] * t1 - W[3][2] * t2;
   const aswNum t4 = b[r[4]] - W[4][0] * t0 - W[4][1] * t1 - W[4][2] * t2 - W[4][3] * t3;
-  const aswNum u4 = t4 * ns->invd[4];
-  const aswNum u3 = (t3 - W[3][4] * u4) * ns->invd[3];
-  const aswNum u2 = (t2 - W[2][3] * u3 - W[2][4] * u4) * ns->invd[2];
-  const aswNum u1 = (t1 - W[1][2] * u2 - W[1][3] * u3 - W[1][4] * u4) * ns->invd[1];
-  const aswNum u0 = (t0 - W[0][1] * u1 - W[0][2] * u2 - W[0][3] * u3 - W[0][4] * u4) * ns->invd[0];
-  y[0] = u0, y[1] = u1, y[2] = u2, y[3] = u3, y[4] = u4;
+  upperSolve(W, ns->invd, t0, t1, t2, t3, t4, y);
 }
-_Static_assert(ASW_NGRIP == 5, "aswn_solveB is written out for five grip equations");
 
 aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
   memcpy(ns->W, G, sizeof(ns->W));
@@ -66,19 +74,11 @@ aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
   // has already been applied to the free columns); then Gram-Schmidt. In scalars, each entry
   // of Z stored once (scattered through cols) and never read back: the loops over Z stalled
   // on store forwarding.
-  aswNum(*W)[ASW_NDOF] = ns->W;
-  const aswNum* id = ns->invd;
+  const aswNum(*W)[ASW_NDOF] = (const aswNum(*)[ASW_NDOF])ns->W;
   aswNum a[ASW_NGRIP], b[ASW_NGRIP];  // the two columns' basic parts
-  for (int c = 0; c < 2; c++) {
-    const int f = ASW_NGRIP + c;
-    const aswNum y4 = -W[4][f] * id[4];
-    const aswNum y3 = (-W[3][f] - W[3][4] * y4) * id[3];
-    const aswNum y2 = (-W[2][f] - W[2][3] * y3 - W[2][4] * y4) * id[2];
-    const aswNum y1 = (-W[1][f] - W[1][2] * y2 - W[1][3] * y3 - W[1][4] * y4) * id[1];
-    const aswNum y0 = (-W[0][f] - W[0][1] * y1 - W[0][2] * y2 - W[0][3] * y3 - W[0][4] * y4) * id[0];
-    aswNum* y = c == 0 ? a : b;
-    y[0] = y0, y[1] = y1, y[2] = y2, y[3] = y3, y[4] = y4;
-  }
+  const int f0 = ASW_NGRIP, f1 = ASW_NGRIP + 1;
+  upperSolve(W, ns->invd, -W[0][f0], -W[1][f0], -W[2][f0], -W[3][f0], -W[4][f0], a);
+  upperSolve(W, ns->invd, -W[0][f1], -W[1][f1], -W[2][f1], -W[3][f1], -W[4][f1], b);
   // z0 = (a, 1, 0) / |(a, 1, 0)|; z1 = w / |w|, w = (b, 0, 1) - (z0 . (b, 0, 1)) z0 (entries in
   // the order of cols).
   aswNum saa = 1, sab = 0;

@@ -31,8 +31,8 @@
 
 // Relative size under which an accumulated line-search slope counts as zero (rounding).
 #define QP_SLOPE_ZERO 1e-14
-// Newton iterations after which the primal polish (S7) is tried at each iteration; the
-// pipeline's problems take 1-6.
+// Newton iterations after which the free-set polish (docs/solvers.md, S6) is tried at each
+// iteration; the pipeline's problems take 1-6.
 #define QP_POLISH_AFTER 8
 // Distance past a bound, relative to c, at which a polished activation is clipped to it
 // (rounding) rather than rejected.
@@ -415,9 +415,11 @@ static aswNum lineSearchQuad(const aswNum* z, const aswNum* s, aswNum rho0, aswN
 // (ap, yp) is accepted when it satisfies the optimality conditions: a_F within [0, c] (up to
 // QP_POLISH_BOUND c of rounding, then clipped), the residual within tolr, W_F^T yp = a_F by
 // construction, and every bound column on its side (w_i . yp >= c at the ceiling, <= 0 at
-// zero, to QP_POLISH_SIGN c). Returns 1 then. Also tried when no step moves the iterate.
-static int qpPolish(aswNum* ap, aswNum* yp, const aswNum* a, const aswNum* y, const aswNum* act,
-                    const aswNum* W, const aswNum* b, aswNum c, int n, int k, aswNum tolr) {
+// zero, to QP_POLISH_SIGN c). Returns 1 then, with *res its residual |W ap - b|_inf. Also
+// tried when no step moves the iterate.
+static int qpPolish(aswNum* ap, aswNum* yp, aswNum* res, const aswNum* a, const aswNum* y,
+                    const aswNum* act, const aswNum* W, const aswNum* b, aswNum c, int n, int k,
+                    aswNum tolr) {
   int F[QP_MAXN], nf = 0;
   for (int i = 0; i < n; i++) {
     if (act[i] != 0) F[nf++] = i;
@@ -477,7 +479,8 @@ static int qpPolish(aswNum* ap, aswNum* yp, const aswNum* a, const aswNum* y, co
     ap[F[f]] = clip(ap[F[f]], 0, c);  // rounding past a bound
   }
   residualWab(r, W, ap, b, n, k);
-  if (!(normInf(r, k) <= tolr)) return 0;
+  *res = normInf(r, k);
+  if (!(*res <= tolr)) return 0;
   for (int i = 0; i < n; i++) {
     if (act[i] != 0) continue;
     aswNum zi = 0;
@@ -490,12 +493,11 @@ static int qpPolish(aswNum* ap, aswNum* yp, const aswNum* a, const aswNum* y, co
 // qpPolish applied to (a, y) when it is accepted, with *res the new residual. Returns 1 then.
 static int polishInPlace(aswNum* a, aswNum* y, aswNum* res, const aswNum* act, const aswNum* W,
                          const aswNum* b, aswNum c, int n, int k, aswNum tolr) {
-  aswNum ap[QP_MAXN], yp[QP_MAXK], r[QP_MAXK];
-  if (!qpPolish(ap, yp, a, y, act, W, b, c, n, k, tolr)) return 0;
+  aswNum ap[QP_MAXN], yp[QP_MAXK], rp;
+  if (!qpPolish(ap, yp, &rp, a, y, act, W, b, c, n, k, tolr)) return 0;
   memcpy(a, ap, sizeof(aswNum) * (size_t)n);
   memcpy(y, yp, sizeof(aswNum) * (size_t)k);
-  residualWab(r, W, a, b, n, k);
-  *res = normInf(r, k);
+  *res = rp;
   return 1;
 }
 

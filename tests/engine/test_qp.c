@@ -100,6 +100,38 @@ static double support(const Prob* p, const double* y) {
   return h;
 }
 
+// A random direction y (k entries uniform in [-1, 1]); returns |y|^2.
+static double randomDirection(Rng* rng, double* y, int k) {
+  double yy = 0;
+  for (int j = 0; j < k; j++)
+    y[j] = rngRange(rng, -1, 1), yy += y[j] * y[j];
+  return yy;
+}
+
+// Column i of p->W made orthogonal to y (yy = |y|^2); returns the column's new |w_i|^2.
+static double orthogonalizeColumn(Prob* p, int i, const double* y, double yy) {
+  double s = 0, wn = 0;
+  for (int j = 0; j < p->k; j++)
+    s += p->W[j * p->n + i] * y[j];
+  for (int j = 0; j < p->k; j++) {
+    p->W[j * p->n + i] -= s / yy * y[j];
+    wn += p->W[j * p->n + i] * p->W[j * p->n + i];
+  }
+  return wn;
+}
+
+// b = W atrue on the face of Z with outer normal y: columns below nfree (orthogonal to y) free
+// in [0.1, 0.9], the others at the bound that maximizes (W a) . y.
+static void faceLoad(Prob* p, Rng* rng, const double* y, int nfree) {
+  for (int i = 0; i < p->n; i++) {
+    double s = 0;
+    for (int j = 0; j < p->k; j++)
+      s += p->W[j * p->n + i] * y[j];
+    p->atrue[i] = i < nfree ? rngRange(rng, 0.1, 0.9) : (s > 0 ? p->c : 0);
+  }
+  mulW(p->b, p->W, p->atrue, p->n, p->k);
+}
+
 static double maxAbsDiff(const double* x, const double* y, int n) {
   double m = 0;
   for (int i = 0; i < n; i++)
@@ -604,9 +636,7 @@ Test(qp, qp_infeasible_certified) {
   for (int t = 0; t < 300; t++) {
     Prob p;
     genProblem(&rng, &p, 24, 2 + t % 3, 1.0);
-    double y[ASW_QP_MAXK], yy = 0;
-    for (int j = 0; j < p.k; j++)
-      y[j] = rngRange(&rng, -1, 1), yy += y[j] * y[j];
+    double y[ASW_QP_MAXK], yy = randomDirection(&rng, y, p.k);
     double h = support(&p, y), yb = 0, delta = deltas[t % 6];
     for (int j = 0; j < p.k; j++)
       yb += y[j] * p.b[j];
@@ -729,26 +759,13 @@ Test(qp, qp_boundary) {
     Prob p;
     const int face = t % 2;
     genProblem(&rng, &p, 24, 2 + t % 3, 1.0);
-    double y[ASW_QP_MAXK], yy = 0;
-    for (int j = 0; j < p.k; j++)
-      y[j] = rngRange(&rng, -1, 1), yy += y[j] * y[j];
+    double y[ASW_QP_MAXK], yy = randomDirection(&rng, y, p.k);
     if (face) {
       // Make columns 0..2 orthogonal to y: they are free to move within the face.
-      for (int i = 0; i < 3; i++) {
-        double s = 0;
-        for (int j = 0; j < p.k; j++)
-          s += p.W[j * p.n + i] * y[j];
-        for (int j = 0; j < p.k; j++)
-          p.W[j * p.n + i] -= s / yy * y[j];
-      }
+      for (int i = 0; i < 3; i++)
+        orthogonalizeColumn(&p, i, y, yy);
     }
-    for (int i = 0; i < p.n; i++) {
-      double s = 0;
-      for (int j = 0; j < p.k; j++)
-        s += p.W[j * p.n + i] * y[j];
-      p.atrue[i] = (face && i < 3) ? rngRange(&rng, 0.1, 0.9) : (s > 0 ? p.c : 0);
-    }
-    mulW(p.b, p.W, p.atrue, p.n, p.k);
+    faceLoad(&p, &rng, y, face ? 3 : 0);
     double a[ASW_QP_MAXN], nu[ASW_QP_MAXK] = {0};
     aswQpInfo info;
     aswu_qpSolve(a, nu, &info, p.W, p.b, p.c, p.n, p.k, NULL);
@@ -794,29 +811,14 @@ Test(qp, qp_far_dual_face) {
   for (int t = 0; t < 150; t++) {
     Prob p;
     genProblem(&rng, &p, 24, 2 + t % 3, 1.0);
-    double y[ASW_QP_MAXK], yy = 0;
+    double y[ASW_QP_MAXK], yy = randomDirection(&rng, y, p.k);
+    for (int i = 0; i < 3; i++)
+      orthogonalizeColumn(&p, i, y, yy);
+    // Column 3 tilted by tilt |w_3| along y/|y|: w_3 . y/|y| = tilt |w_3|.
+    const double wn = orthogonalizeColumn(&p, 3, y, yy);
     for (int j = 0; j < p.k; j++)
-      y[j] = rngRange(&rng, -1, 1), yy += y[j] * y[j];
-    for (int i = 0; i < 4; i++) {
-      double s = 0, wn = 0;
-      for (int j = 0; j < p.k; j++)
-        s += p.W[j * p.n + i] * y[j];
-      for (int j = 0; j < p.k; j++) {
-        p.W[j * p.n + i] -= s / yy * y[j];
-        wn += p.W[j * p.n + i] * p.W[j * p.n + i];
-      }
-      if (i == 3) {  // tilt |w_3| along y/|y|: w_3 . y/|y| = tilt |w_3|
-        for (int j = 0; j < p.k; j++)
-          p.W[j * p.n + 3] += tilts[t % 3] * sqrt(wn) * y[j] / sqrt(yy);
-      }
-    }
-    for (int i = 0; i < p.n; i++) {
-      double s = 0;
-      for (int j = 0; j < p.k; j++)
-        s += p.W[j * p.n + i] * y[j];
-      p.atrue[i] = i < 3 ? rngRange(&rng, 0.1, 0.9) : (s > 0 ? p.c : 0);
-    }
-    mulW(p.b, p.W, p.atrue, p.n, p.k);
+      p.W[j * p.n + 3] += tilts[t % 3] * sqrt(wn) * y[j] / sqrt(yy);
+    faceLoad(&p, &rng, y, 3);
     double a[ASW_QP_MAXN], nu[ASW_QP_MAXK] = {0};
     aswQpInfo info;
     aswu_qpSolve(a, nu, &info, p.W, p.b, p.c, p.n, p.k, NULL);
