@@ -11,76 +11,54 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "armsweep.h"
 #include "aswg.h"
+#include "bench.h"
 #include "clearance.h"
 #include "reach.h"
 
 void bench_geometry(void);
 
-static double nowSec(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmpD(const void* a, const void* b) {
-  double x = *(const double*)a, y = *(const double*)b;
-  return (x > y) - (x < y);
-}
-
-static double median(double* t, int n) {
-  qsort(t, (size_t)n, sizeof(double), cmpD);
-  return t[n / 2];
-}
-
+// The table row of one query: median and percentiles of its time per frame.
 static void report(const char* name, double* t, int n) {
-  qsort(t, (size_t)n, sizeof(double), cmpD);
-  printf("  %-48s median %7.2f us   p10 %7.2f   p90 %7.2f   p99 %7.2f\n", name, 1e6 * t[n / 2],
-         1e6 * t[n / 10], 1e6 * t[(9 * n) / 10], 1e6 * t[(99 * n) / 100]);
+  bench_row(name, 48, t, n);
 }
 
 // Envelope build times for one subject: sampling alone, hull, alpha (each includes sampling).
 static void buildTimes(const char* label, const aswModel* m) {
   enum { REPS = 3 };
 
+  static const struct {
+    int kind;
+    double alpha;
+  } kKinds[2] = {{ASWG_HULL, 0}, {ASWG_ALPHA, ASWG_REACH_DEFAULT_ALPHA}};
   const size_t n = ASWG_REACH_DEFAULT_SAMPLES;
-  double ts[REPS], th[REPS], ta[REPS], vh = 0, va = 0;
+  double ts[REPS], tk[2][REPS], vol[2] = {0, 0};
   double* pts = malloc(sizeof(double) * 3 * n);
   if (!pts) return;
   for (int r = 0; r < REPS; r++) {
-    aswgEnvelope* e = NULL;
-    aswError err;
-    double t0 = nowSec();
+    double t0 = bench_now();
     aswg_reachSample(pts, m, n);
-    double t1 = nowSec();
-    if (aswg_reachEnvelope(&e, m, n, ASWG_HULL, 0, &err) != ASW_OK) {
-      printf("  %s: %s\n", label, err.msg);
-      free(pts);
-      return;
+    ts[r] = bench_now() - t0;
+    for (int k = 0; k < 2; k++) {
+      aswgEnvelope* e = NULL;
+      aswError err;
+      double t1 = bench_now();
+      if (aswg_reachEnvelope(&e, m, n, kKinds[k].kind, kKinds[k].alpha, &err) != ASW_OK) {
+        printf("  %s: %s\n", label, err.msg);
+        free(pts);
+        return;
+      }
+      tk[k][r] = bench_now() - t1;
+      vol[k] = aswg_envelopeVolume(e);
+      aswg_envelopeFree(e);
     }
-    double t2 = nowSec();
-    vh = aswg_envelopeVolume(e);
-    aswg_envelopeFree(e);
-    double t3 = nowSec();
-    if (aswg_reachEnvelope(&e, m, n, ASWG_ALPHA, ASWG_REACH_DEFAULT_ALPHA, &err) != ASW_OK) {
-      printf("  %s: %s\n", label, err.msg);
-      free(pts);
-      return;
-    }
-    double t4 = nowSec();
-    va = aswg_envelopeVolume(e);
-    aswg_envelopeFree(e);
-    ts[r] = t1 - t0;
-    th[r] = t2 - t1;
-    ta[r] = t4 - t3;
   }
   free(pts);
   printf("  %-28s sampling %6.1f ms   hull %6.1f ms (%5.1f L)   alpha %7.1f ms (%5.1f L)\n", label,
-         1e3 * median(ts, REPS), 1e3 * median(th, REPS), 1e3 * vh, 1e3 * median(ta, REPS),
-         1e3 * va);
+         1e3 * bench_median(ts, REPS), 1e3 * bench_median(tk[0], REPS), 1e3 * vol[0],
+         1e3 * bench_median(tk[1], REPS), 1e3 * vol[1]);
 }
 
 // The wheel angle of a measured steering CSV per frame (asw_profileEval of a table profile):
@@ -110,19 +88,68 @@ static void csvProfileTimes(void) {
     enum { NF = 801, REPS = 11 };
     double t[REPS], sink = 0;
     for (int r = 0; r < REPS; r++) {
-      double t0 = nowSec();
+      double t0 = bench_now();
       for (int f = 0; f < NF; f++) {
         double th, d1, d2;
         asw_profileEval(&p, 8.0 * f / (NF - 1), &th, &d1, &d2);
         sink += th + d1 + d2;
       }
-      t[r] = (nowSec() - t0) / NF;
+      t[r] = (bench_now() - t0) / NF;
     }
-    printf("  %8d rows: %8.3f us per frame (checksum %.6f)\n", n, 1e6 * median(t, REPS),
+    printf("  %8d rows: %8.3f us per frame (checksum %.6f)\n", n, 1e6 * bench_median(t, REPS),
            sink / REPS);
     asw_profileFree(&p);
   }
   printf("\n");
+}
+
+// The per-frame queries timed along the turn, on the postures and knob points of its frames.
+typedef struct {
+  const aswModel* m;
+  const aswgArmShape* shape;
+  const aswBodies* bodies;        // per frame
+  const double* knob;             // per frame (x 3)
+  const aswgEnvelope* env[2];     // hull, alpha shape
+  const aswgClearance* fixed;     // the fixed parts of the cockpit (no rim)
+  const aswgClearance* meshed;    // the fixed parts and the rim as a mesh
+  const aswgTorus* torus;         // the exact rim
+  int nframe, reps;
+} Queries;
+
+enum { Q_INSIDE_HULL, Q_INSIDE_ALPHA, Q_STUDY, Q_RIM, Q_MESHED };
+
+// Query `kind` at frame i; returns what it found (hits), for the sink.
+static int query(const Queries* q, int kind, int i) {
+  double dist[ASWG_NSEGMENT], dr[ASWG_NSEGMENT];
+  int hit = 0, hr = 0;
+  switch (kind) {
+    case Q_INSIDE_HULL:
+    case Q_INSIDE_ALPHA:
+      return aswg_envelopeInside(q->env[kind - Q_INSIDE_HULL], q->knob + 3 * i);
+    case Q_STUDY:  // what a study does per frame: the fixed parts (CGAL) and the exact rim
+      aswg_clearanceEval(dist, &hit, q->fixed, q->m, q->shape, &q->bodies[i], ASW_RIGHT);
+      aswg_rimClearanceEval(dr, &hr, q->torus, q->m, q->shape, &q->bodies[i], ASW_RIGHT);
+      return hit + hr;
+    case Q_RIM:
+      aswg_rimClearanceEval(dr, &hr, q->torus, q->m, q->shape, &q->bodies[i], ASW_RIGHT);
+      return hr;
+    default:
+      aswg_clearanceEval(dist, &hit, q->meshed, q->m, q->shape, &q->bodies[i], ASW_RIGHT);
+      return hit;
+  }
+}
+
+// Times query `kind` at every frame, `reps` passes; returns the number of times in t.
+static int timeQuery(double* t, const Queries* q, int kind, volatile int* sink) {
+  int n = 0;
+  for (int r = 0; r < q->reps; r++) {
+    for (int i = 0; i < q->nframe; i++) {
+      double t0 = bench_now();
+      *sink += query(q, kind, i);
+      t[n++] = bench_now() - t0;
+    }
+  }
+  return n;
 }
 
 void bench_geometry(void) {
@@ -148,18 +175,8 @@ void bench_geometry(void) {
   buildTimes("elbow -100..-40, flex <= 60", &s);
 
   // Postures of the default turn, and the pipeline cost per frame for comparison.
-  aswCockpit c;
-  asw_defaultCockpit(&c);
-  aswOption opt;
-  asw_defaultOption(&opt);
-  aswLoadOption lo;
-  asw_defaultLoadOption(&lo);
-  aswSteering st;
-  memset(&st, 0, sizeof(st));
-  st.mode = ASW_KNOB_TORQUE;
-  st.torque = 0.5;
-  aswProfile pr;
-  asw_profileMinJerk(&pr, 0, M_PI, 8);
+  benchTurn tn;
+  bench_defaultTurn(&tn, 0.5);
 
   enum { NF = 801, REPS = 10 };
 
@@ -177,20 +194,20 @@ void bench_geometry(void) {
   int np = 0;
   for (int i = 0; i < NF; i++) {
     double t = i * 0.01, th, dth, ddth;
-    asw_profileEval(&pr, t, &th, &dth, &ddth);
+    asw_profileEval(&tn.profile, t, &th, &dth, &ddth);
     aswFrame f;
-    double t0 = nowSec();
-    asw_solveFrame(&m, d, &opt, &c, th, dth, ddth, &f);
-    asw_solveLoads(&m, d, &lo, &c, &st, &f);
-    double t1 = nowSec();
+    double t0 = bench_now();
+    asw_solveFrame(&m, d, &tn.opt, &tn.cockpit, th, dth, ddth, &f);
+    asw_solveLoads(&m, d, &tn.lo, &tn.cockpit, &tn.steer, &f);
+    double t1 = bench_now();
     if (i > 0) tpipe[np++] = t1 - t0;  // the cold start is not a per-frame cost
     bodies[i] = f.bodies;
-    asw_knobPose(&c, th, knob + 3 * i, NULL, NULL, NULL, NULL);
+    asw_knobPose(&tn.cockpit, th, knob + 3 * i, NULL, NULL, NULL, NULL);
   }
   asw_freeData(d);
-  const double pipe = median(tpipe, np);
+  const double pipe = bench_median(tpipe, np);
 
-  // Inside tests of the knob point, hull and alpha.
+  // The envelopes and the clearance handles of the queries.
   aswgEnvelope *eh = NULL, *ea = NULL;
   aswgMesh *fixed = NULL, *rim = NULL;
   aswgClearance *cl = NULL, *clf = NULL;
@@ -199,7 +216,7 @@ void bench_geometry(void) {
       aswg_reachEnvelope(&ea, &m, ASWG_REACH_DEFAULT_SAMPLES, ASWG_ALPHA, ASWG_REACH_DEFAULT_ALPHA,
                          &err) ||
       aswg_meshLoad(&fixed, "geometry/cockpit-default.off", 0.001, &err) ||
-      aswg_rimMesh(&rim, &c, ASWG_RIM_TUBE, &err)) {
+      aswg_rimMesh(&rim, &tn.cockpit, ASWG_RIM_TUBE, &err)) {
     printf("bench_geometry: %s\n", err.msg);
     goto done;
   }
@@ -209,68 +226,27 @@ void bench_geometry(void) {
     printf("bench_geometry: %s\n", err.msg);
     goto done;
   }
-  printf("\nPer-frame queries along the default turn (801 frames x %d), one core:\n", REPS);
-  volatile int sink = 0;
-  const aswgEnvelope* envs[2] = {eh, ea};
-  const char* names[2] = {"knob point inside test, hull", "knob point inside test, alpha shape"};
-  for (int k = 0; k < 2; k++) {
-    int n = 0;
-    for (int r = 0; r < REPS; r++) {
-      for (int i = 0; i < NF; i++) {
-        double t0 = nowSec();
-        sink += aswg_envelopeInside(envs[k], knob + 3 * i);
-        tq[n++] = nowSec() - t0;
-      }
-    }
-    report(names[k], tq, n);
-  }
   aswgArmShape shape;
   aswg_armShapeDefault(&shape, &m);
   aswgTorus torus;
   if (aswg_clearanceCreate(&clf, parts, 1, &err) != ASW_OK ||
-      aswg_rimTorus(&torus, &c, ASWG_RIM_TUBE, &err) != ASW_OK) {
+      aswg_rimTorus(&torus, &tn.cockpit, ASWG_RIM_TUBE, &err) != ASW_OK) {
     printf("bench_geometry: %s\n", err.msg);
     goto done;
   }
-  // What a study does per frame: the fixed parts (CGAL) and the case's rim (exact torus).
-  int n = 0;
-  for (int r = 0; r < REPS; r++) {
-    for (int i = 0; i < NF; i++) {
-      double dist[ASWG_NSEGMENT], dr[ASWG_NSEGMENT];
-      int hit, hr;
-      double t0 = nowSec();
-      aswg_clearanceEval(dist, &hit, clf, &m, &shape, &bodies[i], ASW_RIGHT);
-      aswg_rimClearanceEval(dr, &hr, &torus, &m, &shape, &bodies[i], ASW_RIGHT);
-      tq[n++] = nowSec() - t0;
-      sink += hit + hr;
-    }
-  }
-  qsort(tq, (size_t)n, sizeof(double), cmpD);
-  const double clear = tq[n / 2];
+  printf("\nPer-frame queries along the default turn (801 frames x %d), one core:\n", REPS);
+  volatile int sink = 0;
+  const Queries q = {&m, &shape, bodies, knob, {eh, ea}, clf, cl, &torus, NF, REPS};
+  int n = timeQuery(tq, &q, Q_INSIDE_HULL, &sink);
+  report("knob point inside test, hull", tq, n);
+  n = timeQuery(tq, &q, Q_INSIDE_ALPHA, &sink);
+  report("knob point inside test, alpha shape", tq, n);
+  n = timeQuery(tq, &q, Q_STUDY, &sink);
+  const double clear = bench_median(tq, n);
   report("4-capsule clearance: dashboard, door + exact rim", tq, n);
-  n = 0;
-  for (int r = 0; r < REPS; r++) {
-    for (int i = 0; i < NF; i++) {
-      double dr[ASWG_NSEGMENT];
-      int hr;
-      double t0 = nowSec();
-      aswg_rimClearanceEval(dr, &hr, &torus, &m, &shape, &bodies[i], ASW_RIGHT);
-      tq[n++] = nowSec() - t0;
-      sink += hr;
-    }
-  }
+  n = timeQuery(tq, &q, Q_RIM, &sink);
   report("  of which the exact rim (3 capsules)", tq, n);
-  n = 0;
-  for (int r = 0; r < REPS; r++) {
-    for (int i = 0; i < NF; i++) {
-      double dist[ASWG_NSEGMENT];
-      int hit;
-      double t0 = nowSec();
-      aswg_clearanceEval(dist, &hit, cl, &m, &shape, &bodies[i], ASW_RIGHT);
-      tq[n++] = nowSec() - t0;
-      sink += hit;
-    }
-  }
+  n = timeQuery(tq, &q, Q_MESHED, &sink);
   report("reference: the same with the rim as a 96 x 12 mesh", tq, n);
   for (int i = 0; i < np; i++)
     tq[i] = tpipe[i];
@@ -283,16 +259,16 @@ void bench_geometry(void) {
     double ts[NS], tm[NS];
     for (int k = 0; k < NS; k++) {
       aswgTorus tt;
-      double t0 = nowSec();
-      aswg_rimTorus(&tt, &c, ASWG_RIM_TUBE, NULL);
-      double t1 = nowSec();
+      double t0 = bench_now();
+      aswg_rimTorus(&tt, &tn.cockpit, ASWG_RIM_TUBE, NULL);
+      double t1 = bench_now();
       aswgMesh* rm = NULL;
       aswgClearance* rc = NULL;
-      if (aswg_rimMesh(&rm, &c, ASWG_RIM_TUBE, &err) == ASW_OK) {
+      if (aswg_rimMesh(&rm, &tn.cockpit, ASWG_RIM_TUBE, &err) == ASW_OK) {
         aswgPart pt = {rm, "rim", ASWG_PART_GRIPPED};
         if (aswg_clearanceCreate(&rc, &pt, 1, &err) != ASW_OK) rc = NULL;
       }
-      double t2 = nowSec();
+      double t2 = bench_now();
       aswg_clearanceFree(rc);
       aswg_meshFree(rm);
       sink += (int)tt.R;
@@ -300,7 +276,7 @@ void bench_geometry(void) {
       tm[k] = t2 - t1;
     }
     printf("  per-case rim set-up: exact torus %.3f us, 96 x 12 mesh + AABB tree %.2f ms\n",
-           1e6 * median(ts, NS), 1e3 * median(tm, NS));
+           1e6 * bench_median(ts, NS), 1e3 * bench_median(tm, NS));
   }
   (void)sink;
 done:

@@ -21,11 +21,21 @@ static int wanted(int argc, char** argv, const char* name) {
   return 0;
 }
 
+// In the order they run; a benchmark not linked in has a null entry point.
+static const struct {
+  const char* name;
+  void (*run)(void);
+} kBenches[] = {{"posture", bench_posture},
+                {"pipeline", bench_pipeline},
+                {"qp", bench_qp},
+                {"geometry", bench_geometry},
+                {"studies", bench_studies}};
+enum { NBENCH = sizeof(kBenches) / sizeof(kBenches[0]) };
+
 int main(int argc, char** argv) {
-  static const char* known[] = {"posture", "pipeline", "qp", "geometry", "studies"};
   for (int i = 1; i < argc; i++) {
     int ok = 0;
-    for (size_t k = 0; k < sizeof(known) / sizeof(known[0]); k++) ok |= !strcmp(argv[i], known[k]);
+    for (int k = 0; k < NBENCH; k++) ok |= !strcmp(argv[i], kBenches[k].name);
     if (!ok) {
       fprintf(stderr, "bench: unknown benchmark '%s' (posture, pipeline, qp, geometry, studies)\n",
               argv[i]);
@@ -33,28 +43,11 @@ int main(int argc, char** argv) {
     }
   }
   const char* sep = "";
-  if (wanted(argc, argv, "posture")) {
-    bench_posture();
-    sep = "\n";
-  }
-  if (wanted(argc, argv, "pipeline")) {
+  for (int k = 0; k < NBENCH; k++) {
+    if (!kBenches[k].run || !wanted(argc, argv, kBenches[k].name)) continue;
     printf("%s", sep);
-    bench_pipeline();
+    kBenches[k].run();
     sep = "\n";
-  }
-  if (bench_qp && wanted(argc, argv, "qp")) {
-    printf("%s", sep);
-    bench_qp();
-    sep = "\n";
-  }
-  if (bench_geometry && wanted(argc, argv, "geometry")) {
-    printf("%s", sep);
-    bench_geometry();
-    sep = "\n";
-  }
-  if (bench_studies && wanted(argc, argv, "studies")) {
-    printf("%s", sep);
-    bench_studies();
   }
   return 0;
 }

@@ -8,27 +8,15 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "armsweep.h"
+#include "bench.h"
 
 void bench_pipeline(void);
 
-static double nowSec(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static int cmpD(const void* a, const void* b) {
-  double x = *(const double*)a, y = *(const double*)b;
-  return (x > y) - (x < y);
-}
-
+// The table row of one stage: median and percentiles of its time per frame.
 static void report(const char* name, double* t, int n) {
-  qsort(t, (size_t)n, sizeof(double), cmpD);
-  printf("  %-44s median %7.2f us   p10 %7.2f   p90 %7.2f   p99 %7.2f\n", name, 1e6 * t[n / 2],
-         1e6 * t[n / 10], 1e6 * t[(9 * n) / 10], 1e6 * t[(99 * n) / 100]);
+  bench_row(name, 44, t, n);
 }
 
 static void run(const char* model, double torque) {
@@ -38,16 +26,8 @@ static void run(const char* model, double torque) {
     printf("bench_pipeline: %s\n", err.msg);
     return;
   }
-  aswCockpit c;
-  asw_defaultCockpit(&c);
-  aswOption opt;
-  asw_defaultOption(&opt);
-  aswSteering st;
-  memset(&st, 0, sizeof(st));
-  st.mode = ASW_KNOB_TORQUE;
-  st.torque = torque;
-  aswProfile pr;
-  asw_profileMinJerk(&pr, 0, M_PI, 8);
+  benchTurn tn;
+  bench_defaultTurn(&tn, torque);
   aswData* d = asw_makeData(&m);
   if (!d) return;
   enum { NF = 801, REPS = 10 };
@@ -58,9 +38,7 @@ static void run(const char* model, double torque) {
     return;
   }
   double *tl = tp + n, *tall = tl + n, *tlite = tall + n;
-  aswLoadOption lo, lite;
-  asw_defaultLoadOption(&lo);
-  lite = lo;
+  aswLoadOption lite = tn.lo;
   lite.reactions = 0;
   lite.capacity = 0;
   int k = 0, over = 0;
@@ -68,17 +46,17 @@ static void run(const char* model, double torque) {
     asw_resetData(d);
     for (int i = 0; i < NF; i++) {
       double t = i * 0.01, th, dth, ddth;
-      asw_profileEval(&pr, t, &th, &dth, &ddth);
+      asw_profileEval(&tn.profile, t, &th, &dth, &ddth);
       aswFrame f;
-      double t0 = nowSec();
-      asw_solveFrame(&m, d, &opt, &c, th, dth, ddth, &f);
+      double t0 = bench_now();
+      asw_solveFrame(&m, d, &tn.opt, &tn.cockpit, th, dth, ddth, &f);
       f.t = t;
-      double t1 = nowSec();
-      asw_solveLoads(&m, d, &lo, &c, &st, &f);
-      double t2 = nowSec();
+      double t1 = bench_now();
+      asw_solveLoads(&m, d, &tn.lo, &tn.cockpit, &tn.steer, &f);
+      double t2 = bench_now();
       aswFrame g = f;
-      asw_solveLoads(&m, d, &lite, &c, &st, &g);
-      double t3 = nowSec();
+      asw_solveLoads(&m, d, &lite, &tn.cockpit, &tn.steer, &g);
+      double t3 = bench_now();
       if (i == 0) continue;  // the cold start is not a per-frame cost
       over += f.status == ASW_FRAME_OVER_CAPACITY;
       tp[k] = t1 - t0;
