@@ -10,59 +10,25 @@
 // posture tests' reference). Times are per frame from clock_gettime(CLOCK_MONOTONIC), sorted
 // for the median and the 90th percentile.
 #include <math.h>
+#include <nlopt.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "armsweep.h"
+#include "bench.h"
+#include "fixtures.h"
 #include "kinematics.h"
-
-// The reference solver, compiled into the benchmark (it does not use Criterion).
-#include "../common/ref_posture.c"
+#include "ref_posture.h"
 
 void bench_posture(void);
 
 enum { NFRAME = 801, REPS = 100, REPS_FRAME = 20, REPS_SLSQP = 20, REPS_BODY = 4 };
 
-// The paper's kinematic model (Tables 1, 3, 4; the numbers of tests/common/fixtures.c, which
-// the benchmark cannot link because it uses Criterion).
+// The paper's kinematic model (Tables 1, 3, 4), under its own name in the table's title.
 static void paperModel(aswModel* m) {
-  memset(m, 0, sizeof(*m));
+  fixture_paperKinematics(m);
   snprintf(m->name, sizeof(m->name), "paper (built in)");
-  static const double mm[9][3] = {{-140, 0, 0}, {140, -16, 0}, {140, 16, 0},
-                                  {-78, 0, 0},  {-159, 0, 0},  {71, 32, 0},
-                                  {81, 0, 0},   {-51, 0, 0},   {19, 0, 0}};
-  aswNum* pts[9] = {m->pO_h, m->pA_h, m->pB_h, m->pB_u, m->pA_r,
-                    m->pC_r, m->pD_r, m->pD_p, m->pP_p};
-  for (int i = 0; i < 9; i++) {
-    for (int c = 0; c < 3; c++)
-      pts[i][c] = mm[i][c] * 1e-3;
-  }
-  static const double mass[4] = {1.89, 0.752, 0.498, 0.81};
-  for (int k = 0; k < 4; k++)
-    m->mass[k] = mass[k];
-  static const double lo[9] = {-90, -80, -100, -140, -140, 0, -180, -80, -25};
-  static const double hi[9] = {135, 45, 25, 0, 0, 15, 0, 80, 50};
-  static const double w[9] = {0.7, 0.8, 0.7, 0.7, 0.7, 0.8, 1.0, 1.0, 0.8};
-  for (int i = 0; i < 9; i++) {
-    m->alpha_min[i] = lo[i] * M_PI / 180;
-    m->alpha_max[i] = hi[i] * M_PI / 180;
-    m->weight[i] = w[i];
-  }
-  m->gravity[2] = -9.81;
-  m->vel_scale = 2.5;
-}
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmpDouble(const void* a, const void* b) {
-  double x = *(const double*)a, y = *(const double*)b;
-  return (x > y) - (x < y);
 }
 
 static int cmpInt(const void* a, const void* b) {
@@ -78,7 +44,7 @@ typedef struct {
 
 static Stat stats(double* t, int* it, int n) {
   Stat s;
-  qsort(t, (size_t)n, sizeof(double), cmpDouble);
+  bench_sort(t, n);
   qsort(it, (size_t)n, sizeof(int), cmpInt);
   s.median = t[n / 2];
   s.p90 = t[(int)(0.9 * (n - 1))];
@@ -92,18 +58,63 @@ static void row(const char* name, const char* unit, Stat s) {
          s.n);
 }
 
+// How SLSQP's solutions along the turn compare with armsweep's (its first repetition).
+typedef struct {
+  double maxdH;  // max |H - H_armsweep|
+  double maxda;  // max |alpha - alpha_armsweep| [rad] (joint coordinates)
+  int failed;    // frames SLSQP failed on (joint coordinates)
+} Agree;
+
+// SLSQP along the turn, in joint (body = 0) or body coordinates (body = 1), `reps` times: each
+// frame started from the previous frame's SLSQP solution, frame 0 from armsweep's frame-0
+// posture (armsweep's cold start is not timed against it). The times and evaluations of frames
+// 1-800 go to t and it.
+static Stat slsqpTurn(int body, int reps, const aswModel* m, const aswCockpit* c,
+                      const double* theta, const aswFrame* ref, const refOptions* ro, double* t,
+                      int* it, Agree* ag) {
+  int k = 0;
+  for (int r = 0; r < reps; r++) {
+    aswPose p = ref[0].pose;
+    aswBodies bs = ref[0].bodies;
+    for (int i = 0; i < NFRAME; i++) {
+      aswGrip g;
+      refInfo info;
+      int res;
+      double a = bench_now();
+      asw_grip(c, theta[i], &g);
+      if (body)
+        res = ref_solveBodies(m, &g, &bs, ro, &bs, &info);
+      else
+        res = ref_solveJoints(m, &g, &p, ro, &p, &info);
+      double b = bench_now();
+      if (i > 0) {
+        t[k] = b - a;
+        it[k++] = info.evals;
+      }
+      if (r > 0) continue;
+      ag->maxdH = fmax(ag->maxdH, fabs(info.H - ref[i].H));
+      if (body) continue;
+      aswKin kin;
+      double al[ASW_NANGLE];
+      aswk_forward(m, &p, &kin);
+      aswk_angles(m, &kin, al, NULL);
+      for (int j = 0; j < ASW_NANGLE; j++)
+        ag->maxda = fmax(ag->maxda, fabs(al[j] - ref[i].alpha[j]));
+      if (res < 0 && res != NLOPT_ROUNDOFF_LIMITED) ag->failed++;
+      if (info.residual > 1e-10) ag->failed++;
+    }
+  }
+  return stats(t, it, k);
+}
+
 void bench_posture(void) {
   aswModel m;
   paperModel(&m);
-  aswCockpit c;
-  asw_defaultCockpit(&c);
-  aswProfile prof;
-  asw_profileMinJerk(&prof, 0, M_PI, 8);
-  aswOption opt;
-  asw_defaultOption(&opt);
+  benchTurn tn;
+  bench_defaultTurn(&tn, 0);
   static double theta[NFRAME], dtheta[NFRAME], ddtheta[NFRAME];
   for (int i = 0; i < NFRAME; i++)
-    asw_profileEval(&prof, i / 100.0, &theta[i], &dtheta[i], &ddtheta[i]);
+    asw_profileEval(&tn.profile, i / 100.0, &theta[i], &dtheta[i], &ddtheta[i]);
 
   const int nw = REPS * (NFRAME - 1);
   double* tw = malloc(sizeof(double) * (size_t)nw);
@@ -119,7 +130,7 @@ void bench_posture(void) {
     asw_freeData(d);
     return;
   }
-  const double t0 = now();
+  const double t0 = bench_now();
 
   // armsweep: asw_solvePosture.
   int k = 0, nonconv = 0;
@@ -127,9 +138,9 @@ void bench_posture(void) {
     asw_resetData(d);
     for (int i = 0; i < NFRAME; i++) {
       aswFrame f;
-      double a = now();
-      asw_solvePosture(&m, d, &opt, &c, theta[i], &f);
-      double b = now();
+      double a = bench_now();
+      asw_solvePosture(&m, d, &tn.opt, &tn.cockpit, theta[i], &f);
+      double b = bench_now();
       if (f.status != ASW_FRAME_OK && f.status != ASW_FRAME_JOINT_LIMIT) nonconv++;
       if (i == 0) {
         tcold[r] = b - a;
@@ -150,9 +161,9 @@ void bench_posture(void) {
     asw_resetData(d);
     for (int i = 0; i < NFRAME; i++) {
       aswFrame f;
-      double a = now();
-      asw_solveFrame(&m, d, &opt, &c, theta[i], dtheta[i], ddtheta[i], &f);
-      double b = now();
+      double a = bench_now();
+      asw_solveFrame(&m, d, &tn.opt, &tn.cockpit, theta[i], dtheta[i], ddtheta[i], &f);
+      double b = bench_now();
       if (i > 0) {
         tw[k] = b - a;
         iw[k++] = f.iterations;
@@ -161,68 +172,15 @@ void bench_posture(void) {
   }
   Stat sFrame = stats(tw, iw, k);
 
-  // SLSQP in joint coordinates: one SLSQP run per frame, warm-started from its own previous
-  // solution; frame 0 from armsweep's frame-0 posture (armsweep's cold start is not timed
-  // against it).
+  // SLSQP: one run per frame (tight tolerances), in joint coordinates and, for scale, in the
+  // body coordinates of the posture tests' reference.
   refOptions ro;
   ref_defaultOptions(&ro);
   ro.maxpass = 1;
-  double maxdH = 0, maxda = 0;
-  int slsqpFail = 0;
-  k = 0;
-  for (int r = 0; r < REPS_SLSQP; r++) {
-    aswPose p = ref[0].pose;
-    for (int i = 0; i < NFRAME; i++) {
-      aswGrip g;
-      aswPose out;
-      refInfo info;
-      double a = now();
-      asw_grip(&c, theta[i], &g);
-      int res = ref_solveJoints(&m, &g, &p, &ro, &out, &info);
-      double b = now();
-      p = out;
-      if (i > 0) {
-        tw[k] = b - a;
-        iw[k++] = info.evals;
-      }
-      if (r == 0) {
-        aswKin kin;
-        double al[ASW_NANGLE];
-        aswk_forward(&m, &out, &kin);
-        aswk_angles(&m, &kin, al, NULL);
-        maxdH = fmax(maxdH, fabs(info.H - ref[i].H));
-        for (int j = 0; j < ASW_NANGLE; j++)
-          maxda = fmax(maxda, fabs(al[j] - ref[i].alpha[j]));
-        if (res < 0 && res != NLOPT_ROUNDOFF_LIMITED) slsqpFail++;
-        if (info.residual > 1e-10) slsqpFail++;
-      }
-    }
-  }
-  Stat sJoint = stats(tw, iw, k);
-
-  // SLSQP in body coordinates (the tests' reference), for scale.
-  double maxdHb = 0;
-  k = 0;
-  for (int r = 0; r < REPS_BODY; r++) {
-    aswBodies b0 = ref[0].bodies;
-    for (int i = 0; i < NFRAME; i++) {
-      aswGrip g;
-      aswBodies out;
-      refInfo info;
-      double a = now();
-      asw_grip(&c, theta[i], &g);
-      ref_solveBodies(&m, &g, &b0, &ro, &out, &info);
-      double b = now();
-      b0 = out;
-      if (i > 0) {
-        tw[k] = b - a;
-        iw[k++] = info.evals;
-      }
-      if (r == 0) maxdHb = fmax(maxdHb, fabs(info.H - ref[i].H));
-    }
-  }
-  Stat sBody = stats(tw, iw, k);
-  const double total = now() - t0;
+  Agree aj = {0, 0, 0}, ab = {0, 0, 0};
+  Stat sJoint = slsqpTurn(0, REPS_SLSQP, &m, &tn.cockpit, theta, ref, &ro, tw, iw, &aj);
+  Stat sBody = slsqpTurn(1, REPS_BODY, &m, &tn.cockpit, theta, ref, &ro, tw, iw, &ab);
+  const double total = bench_now() - t0;
 
   printf(
       "posture benchmark: default turn (default cockpit, min-jerk 0 -> pi in 8 s at 100 Hz, "
@@ -243,13 +201,13 @@ void bench_posture(void) {
   printf(
       "  same solutions: SLSQP (joint) vs armsweep max |dH| %.2e, max |d alpha| %.2e rad; "
       "SLSQP (body) max |dH| %.2e\n",
-      maxdH, maxda, maxdHb);
+      aj.maxdH, aj.maxda, ab.maxdH);
   printf("  armsweep frames not converged: %d; SLSQP (joint) frames failed: %d\n", nonconv,
-         slsqpFail);
+         aj.failed);
   printf(
       "  SLSQP tolerances: xtol_rel %.0e, ftol_rel %.0e, constraints %.0e, one run per frame;"
       " armsweep: posture_tol %.0e, constraint_tol %.0e\n",
-      ro.xtol_rel, ro.ftol_rel, ro.ctol, opt.posture_tol, opt.constraint_tol);
+      ro.xtol_rel, ro.ftol_rel, ro.ctol, tn.opt.posture_tol, tn.opt.constraint_tol);
   printf("  total benchmark time %.1f s\n", total);
   free(tw);
   free(iw);

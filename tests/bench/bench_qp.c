@@ -6,14 +6,15 @@
 // bench_qp(); nothing here is a test (no pass/fail), it prints times and ratios.
 #include <glpk.h>
 #include <math.h>
-#include <nlopt.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "bench.h"
 #include "qp.h"
+#include "ref_qp.h"
+#include "rng.h"
 
 void bench_qp(void);
 
@@ -25,46 +26,24 @@ typedef struct BenchProb_ {
   double nu_warm[kK];  // dual solution of the problem with b perturbed by up to 1%
 } BenchProb;
 
-typedef struct BenchRng_ {
-  uint64_t s;
-} BenchRng;
-
-static double benchUni(BenchRng* r) {
-  uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return (double)(z >> 11) * 0x1.0p-53;
-}
-
-static double benchNow(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmpDouble(const void* x, const void* y) {
-  double a = *(const double*)x, b = *(const double*)y;
-  return (a > b) - (a < b);
-}
-
+// The median of the n values (the mean of the middle two when n is even).
 static double median(double* v, int n) {
-  qsort(v, (size_t)n, sizeof(double), cmpDouble);
+  bench_sort(v, n);
   return (n % 2) ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // Moment-arm-like W (force [N] times arms of either sign [m]) and b = W a_true with a_true in
 // [0, 1], a fifth of it at 0 and a tenth at 1: the same family as tests/engine/test_qp.c.
 static void benchMakeProblems(BenchProb* P) {
-  BenchRng r = {12345};
+  Rng r = {12345};
   for (int p = 0; p < kProblems; p++) {
     double a[kN];
     for (int i = 0; i < kN; i++) {
-      double f0 = 30 + 370 * benchUni(&r);
+      double f0 = 30 + 370 * rngUniform(&r);
       for (int j = 0; j < kK; j++)
-        P[p].W[j * kN + i] = f0 * (0.08 * benchUni(&r) - 0.04);
-      double u = benchUni(&r);
-      a[i] = u < 0.2 ? 0 : (u < 0.3 ? 1 : benchUni(&r));
+        P[p].W[j * kN + i] = f0 * (0.08 * rngUniform(&r) - 0.04);
+      double u = rngUniform(&r);
+      a[i] = u < 0.2 ? 0 : (u < 0.3 ? 1 : rngUniform(&r));
     }
     for (int j = 0; j < kK; j++) {
       double s = 0;
@@ -75,57 +54,17 @@ static void benchMakeProblems(BenchProb* P) {
     // Warm start: the solution of a neighbouring problem (b changed by up to 1%).
     double bp[kK], aa[kN];
     for (int j = 0; j < kK; j++)
-      bp[j] = P[p].b[j] * (1 + 0.02 * (benchUni(&r) - 0.5));
+      bp[j] = P[p].b[j] * (1 + 0.02 * (rngUniform(&r) - 0.5));
     memset(P[p].nu_warm, 0, sizeof(P[p].nu_warm));
     aswq_qpSolve(aa, P[p].nu_warm, NULL, P[p].W, bp, 1.0, kN, kK, NULL);
   }
 }
 
-typedef struct SlsqpData_ {
-  const BenchProb* p;
-} SlsqpData;
-
-static double slsqpObjective(unsigned n, const double* x, double* grad, void* data) {
-  (void)data;
-  double f = 0;
-  for (unsigned i = 0; i < n; i++) {
-    f += 0.5 * x[i] * x[i];
-    if (grad) grad[i] = x[i];
-  }
-  return f;
-}
-
-static void slsqpEquality(unsigned m, double* res, unsigned n, const double* x, double* grad,
-                          void* data) {
-  const SlsqpData* d = data;
-  for (unsigned j = 0; j < m; j++) {
-    double s = 0;
-    for (unsigned i = 0; i < n; i++) {
-      s += d->p->W[j * n + i] * x[i];
-      if (grad) grad[j * n + i] = d->p->W[j * n + i];
-    }
-    res[j] = s - d->p->b[j];
-  }
-}
-
 // One SLSQP solve, set up included (that is what a caller pays per frame).
 static double slsqpSolve(const BenchProb* p, double* a) {
-  nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, kN);
-  double lb[kN], ub[kN], tol[kK], f;
-  for (int i = 0; i < kN; i++)
-    lb[i] = 0, ub[i] = 1, a[i] = 0.5;
-  for (int j = 0; j < kK; j++)
-    tol[j] = 1e-10;
-  SlsqpData d = {p};
-  nlopt_set_lower_bounds(o, lb);
-  nlopt_set_upper_bounds(o, ub);
-  nlopt_set_min_objective(o, slsqpObjective, NULL);
-  nlopt_add_equality_mconstraint(o, kK, slsqpEquality, &d, tol);
-  nlopt_set_xtol_rel(o, 1e-12);
-  nlopt_set_ftol_rel(o, 1e-14);
-  nlopt_set_maxeval(o, 1000);
-  nlopt_optimize(o, a, &f);
-  nlopt_destroy(o);
+  static const refQpOptions o = {1, 2, 1e-10, 1e-12, 1e-14, 1000};
+  double f;
+  ref_qpSlsqp(a, &f, p->W, p->b, kN, kK, &o);
   return f;
 }
 
@@ -188,7 +127,7 @@ static double benchKind(const BenchProb* P, int kind, int reps, int nprob, doubl
     double a[kN], nu[kK], acc = 0;
     aswQpInfo qi;
     aswDemandInfo di;
-    double t0 = benchNow();
+    double t0 = bench_now();
     for (int r = 0; r < reps; r++) {
       switch (kind) {
         case kQpCold:
@@ -225,7 +164,7 @@ static double benchKind(const BenchProb* P, int kind, int reps, int nprob, doubl
           break;
       }
     }
-    t[p] = (benchNow() - t0) / reps;
+    t[p] = (bench_now() - t0) / reps;
     *sink += acc;
     if (kind == kQpCold || kind == kQpWarm || kind == kPow3 || kind == kPaper) {
       it_sum += qi.iterations;

@@ -11,6 +11,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "bench.h"
+#include "fixtures.h"
 #include "study.h"
 
 void bench_studies(void);
@@ -35,13 +37,11 @@ static double vmHWM(void) {
 static void runChild(const char* study, int threads, long cases, int fd) {
   Result r;
   memset(&r, 0, sizeof(r));
-  const char* rootenv = getenv("ASW_ROOT");
-  char models[1024], tmpl[] = "/tmp/armsweep-bench-XXXXXX";
-  snprintf(models, sizeof(models), "%s/engine/models", rootenv ? rootenv : ".");
+  char tmpl[] = "/tmp/armsweep-bench-XXXXXX";
   aswsStudy s;
   aswError err;
   r.rc = -1;
-  if (asws_loadStudy(&s, study, models, &err) == ASW_OK && mkdtemp(tmpl)) {
+  if (asws_loadStudy(&s, study, fixture_modelsDir(), &err) == ASW_OK && mkdtemp(tmpl)) {
     char out[1100];
     snprintf(out, sizeof(out), "%s/run", tmpl);
     aswsRunOptions o;
@@ -77,13 +77,10 @@ static void runChild(const char* study, int threads, long cases, int fd) {
 static void plainChild(const char* study, int threads, long cases, int fd) {
   Result r;
   memset(&r, 0, sizeof(r));
-  const char* rootenv = getenv("ASW_ROOT");
-  char models[1024];
-  snprintf(models, sizeof(models), "%s/engine/models", rootenv ? rootenv : ".");
   aswsStudy s;
   aswError err;
   r.rc = -1;
-  if (asws_loadStudy(&s, study, models, &err) == ASW_OK) {
+  if (asws_loadStudy(&s, study, fixture_modelsDir(), &err) == ASW_OK) {
     const double t0 = omp_get_wtime();
 #pragma omp parallel num_threads(threads)
     {
@@ -136,22 +133,15 @@ static Result measurePlain(const char* study, int threads, long cases) {
   return inChild(plainChild, study, threads, cases);
 }
 
-static int cmpD(const void* a, const void* b) {
-  double x = *(const double*)a, y = *(const double*)b;
-  return (x > y) - (x < y);
-}
-
 static double median3(double a, double b, double c) {
   double v[3] = {a, b, c};
-  qsort(v, 3, sizeof(double), cmpD);
-  return v[1];
+  return bench_median(v, 3);
 }
 
 void bench_studies(void) {
   enum { REPS = 3 };
-  const char* rootenv = getenv("ASW_ROOT");
   char study[1024];
-  snprintf(study, sizeof(study), "%s/studies/overnight.yaml", rootenv ? rootenv : ".");
+  fixture_path(study, sizeof(study), "studies/overnight.yaml");
   const long n = 3000;
   printf("\n== study runner: the first %ld cases of studies/overnight.yaml (101 frames each);\n"
          "   -j1 and -j2 interleaved %d times, medians (single runs vary by 10-20 %% here)\n",

@@ -4,13 +4,13 @@
 #include <criterion/logging.h>
 #include <glpk.h>
 #include <math.h>
-#include <nlopt.h>
 #include <string.h>
 
 #include "armsweep.h"
 #include "dynamics.h"
 #include "fixtures.h"
 #include "qp.h"
+#include "ref_qp.h"
 #include "spatial.h"
 
 // One turn solved frame by frame: the default cockpit, min-jerk 0 -> 180 deg in 8 s.
@@ -91,50 +91,9 @@ Test(dynamics, eq12_residual_default_turn, .timeout = 300) {
 }
 
 // NLopt SLSQP on the reduced QP min sum a^2/2, W a = b, 0 <= a <= 1.
-typedef struct {
-  const double* W;
-  const double* b;
-  int n, row;
-} SlsqpCon;
-
-static double slsqpObj(unsigned n, const double* x, double* g, void* data) {
-  (void)data;
-  double s = 0;
-  for (unsigned i = 0; i < n; i++) {
-    s += 0.5 * x[i] * x[i];
-    if (g) g[i] = x[i];
-  }
-  return s;
-}
-
-static void slsqpEq(unsigned m, double* res, unsigned n, const double* x, double* g, void* data) {
-  const SlsqpCon* c = data;
-  for (unsigned r = 0; r < m; r++) {
-    double s = -c->b[r];
-    for (unsigned i = 0; i < n; i++) {
-      s += c->W[r * n + i] * x[i];
-      if (g) g[r * n + i] = c->W[r * n + i];
-    }
-    res[r] = s;
-  }
-}
-
 static int slsqp(double* a, const double* W, const double* b, int n, int k) {
-  nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, (unsigned)n);
-  double lo[ASW_MAXMUS], hi[ASW_MAXMUS], tol[4] = {1e-13, 1e-13, 1e-13, 1e-13};
-  for (int i = 0; i < n; i++) lo[i] = 0, hi[i] = 1, a[i] = 0.5;
-  nlopt_set_lower_bounds(o, lo);
-  nlopt_set_upper_bounds(o, hi);
-  nlopt_set_min_objective(o, slsqpObj, NULL);
-  SlsqpCon c = {W, b, n, 0};
-  nlopt_add_equality_mconstraint(o, (unsigned)k, slsqpEq, &c, tol);
-  nlopt_set_ftol_rel(o, 1e-15);
-  nlopt_set_xtol_rel(o, 1e-13);
-  nlopt_set_maxeval(o, 5000);
-  double fv;
-  nlopt_result r = nlopt_optimize(o, a, &fv);
-  nlopt_destroy(o);
-  return r > 0;
+  const refQpOptions o = {1, 2, 1e-13, 1e-13, 1e-15, 5000};
+  return ref_qpSlsqp(a, NULL, W, b, n, k, &o) > 0;
 }
 
 // GLPK: demand = max t s.t. W u - t b = 0, 0 <= u <= 1, t >= 0; s* = 1 / t.

@@ -6,7 +6,6 @@
 // the repository root or with ASW_ROOT set to it.
 #include <criterion/criterion.h>
 #include <criterion/redirect.h>
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,38 +14,14 @@
 #include "armsweep.h"
 #include "armsweep_units.h"
 #include "armsweep_yaml.h"
+#include "fixtures.h"
 
 //------------------------------------------------------------------------------------------------
 // Helpers
 
-static void repoPath(char* out, size_t cap, const char* rel) {
-  const char* root = getenv("ASW_ROOT");
-  snprintf(out, cap, "%s/%s", (root && root[0]) ? root : ".", rel);
-}
-
-static char* readAll(const char* path, size_t* len) {
-  FILE* f = fopen(path, "rb");
-  if (!f) return NULL;
-  size_t cap = 1 << 16, n = 0;
-  char* buf = malloc(cap);
-  size_t got;
-  while (buf && (got = fread(buf + n, 1, cap - n, f)) > 0) {
-    n += got;
-    if (n == cap) {
-      char* nb = realloc(buf, cap *= 2);
-      if (!nb) free(buf);
-      buf = nb;
-    }
-  }
-  fclose(f);
-  if (buf) buf[n] = '\0';  // n < cap: the buffer grows when full
-  *len = n;
-  return buf;
-}
-
 static void loadPaper(aswModel* m) {
   char path[512];
-  repoPath(path, sizeof(path), "engine/models/paper.yaml");
+  fixture_path(path, sizeof(path), "engine/models/paper.yaml");
   aswError err;
   aswStatus st = asw_loadModel(m, path, &err);
   cr_assert_eq(st, ASW_OK, "loading %s: %s (%s)", path, asw_strerror(st), err.msg);
@@ -349,74 +324,33 @@ Test(model, paper_reference_lengths) {
 //------------------------------------------------------------------------------------------------
 // Malformed files
 
+// One malformed model file: refused with the expected message, the model left untouched, and
+// the same through asw_loadModelString with the caller's name in the messages.
+static void badModel(const char* path, const char* name, const char* want) {
+  aswModel m, before;
+  memset(&m, 0xA5, sizeof(m));
+  memcpy(&before, &m, sizeof(m));
+  aswError err;
+  aswStatus st = asw_loadModel(&m, path, &err);
+  cr_expect(st < 0, "%s: loaded without error", name);
+  cr_expect_eq(err.code, st, "%s: err.code %d, status %d", name, err.code, st);
+  cr_expect(strstr(err.msg, want) != NULL, "%s:\n  message: %s\n  expected: %s", name, err.msg,
+            want);
+  cr_expect(memcmp(&m, &before, sizeof(m)) == 0, "%s: model written on failure", name);
+  fixture_expectWhere(err.where, path, want, name);
+  size_t n;
+  char* body = fixture_readAll(path, &n);
+  cr_assert(body != NULL);
+  aswError err2;
+  st = asw_loadModelString(&m, body, n, name, &err2);
+  cr_expect(st < 0 && strstr(err2.msg, want) != NULL, "%s (string): %s", name, err2.msg);
+  cr_expect(strncmp(err2.where, name, strlen(name)) == 0, "%s (string): where %s", name,
+            err2.where);
+  free(body);
+}
+
 Test(model, bad_corpus) {
-  char dir[512], list[600];
-  repoPath(dir, sizeof(dir), "tests/engine/bad_models");
-  snprintf(list, sizeof(list), "%s/EXPECTED", dir);
-  size_t len;
-  char* text = readAll(list, &len);
-  cr_assert(text != NULL, "cannot read %s", list);
-
-  char names[128][64];
-  int nfiles = 0;
-  char* save = NULL;
-  for (char* line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
-    if (line[0] == '#' || line[0] == '\0') continue;
-    char* sp = strpbrk(line, " \t");
-    cr_assert(sp != NULL, "EXPECTED line without a message: '%s'", line);
-    *sp = '\0';
-    const char* want = sp + 1;
-    while (*want == ' ' || *want == '\t')
-      want++;
-    cr_assert(nfiles < 128 && strlen(line) < 64);
-    snprintf(names[nfiles++], 64, "%s", line);
-
-    char path[700];
-    snprintf(path, sizeof(path), "%s/%s", dir, line);
-    aswModel m, before;
-    memset(&m, 0xA5, sizeof(m));
-    memcpy(&before, &m, sizeof(m));
-    aswError err;
-    aswStatus st = asw_loadModel(&m, path, &err);
-    cr_expect(st < 0, "%s: loaded without error", line);
-    cr_expect_eq(err.code, st, "%s: err.code %d, status %d", line, err.code, st);
-    cr_expect(strstr(err.msg, want) != NULL, "%s:\n  message: %s\n  expected: %s", line, err.msg,
-              want);
-    cr_expect(memcmp(&m, &before, sizeof(m)) == 0, "%s: model written on failure", line);
-    // ":LINE:COL:" prefix: where must be exactly path:LINE:COL.
-    int l, c;
-    if (sscanf(want, ":%d:%d:", &l, &c) == 2) {
-      char where[800];
-      snprintf(where, sizeof(where), "%s:%d:%d", path, l, c);
-      cr_expect_str_eq(err.where, where, "%s: where", line);
-    }
-    // The same through asw_loadModelString, with the caller's name in the messages.
-    size_t n;
-    char* body = readAll(path, &n);
-    cr_assert(body != NULL);
-    aswError err2;
-    st = asw_loadModelString(&m, body, n, line, &err2);
-    cr_expect(st < 0 && strstr(err2.msg, want) != NULL, "%s (string): %s", line, err2.msg);
-    cr_expect(strncmp(err2.where, line, strlen(line)) == 0, "%s (string): where %s", line,
-              err2.where);
-    free(body);
-  }
-  free(text);
-  cr_expect(nfiles >= 15, "only %d malformed files", nfiles);
-
-  // Every *.yaml in the directory is listed.
-  DIR* d = opendir(dir);
-  cr_assert(d != NULL);
-  struct dirent* e;
-  while ((e = readdir(d)) != NULL) {
-    size_t k = strlen(e->d_name);
-    if (k < 6 || strcmp(e->d_name + k - 5, ".yaml") != 0) continue;
-    bool listed = false;
-    for (int i = 0; i < nfiles; i++)
-      listed |= strcmp(names[i], e->d_name) == 0;
-    cr_expect(listed, "%s is not listed in EXPECTED", e->d_name);
-  }
-  closedir(d);
+  fixture_corpus("tests/engine/bad_models", 15, badModel);
 }
 
 static void redirectBoth(void) {
@@ -431,7 +365,7 @@ Test(model, loader_is_silent, .init = redirectBoth) {
   for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++) {
     char rel[256], path[512];
     snprintf(rel, sizeof(rel), "tests/engine/bad_models/%s", files[i]);
-    repoPath(path, sizeof(path), rel);
+    fixture_path(path, sizeof(path), rel);
     aswModel m;
     aswError err;
     cr_expect(asw_loadModel(&m, path, &err) < 0, "%s", files[i]);
@@ -455,7 +389,7 @@ Test(model, io_and_argument_errors) {
   cr_expect_eq(asw_loadModel(&m, "/nonexistent", NULL), ASW_ERR_IO, "err may be NULL");
   // A directory is not a model file.
   char dir[512];
-  repoPath(dir, sizeof(dir), "engine/models");
+  fixture_path(dir, sizeof(dir), "engine/models");
   cr_expect(asw_loadModel(&m, dir, &err) < 0);
 }
 
@@ -466,9 +400,9 @@ Test(model, string_equals_file) {
   aswModel a, b;
   loadPaper(&a);
   char path[512];
-  repoPath(path, sizeof(path), "engine/models/paper.yaml");
+  fixture_path(path, sizeof(path), "engine/models/paper.yaml");
   size_t len;
-  char* text = readAll(path, &len);
+  char* text = fixture_readAll(path, &len);
   cr_assert(text != NULL);
   aswError err;
   cr_assert_eq(asw_loadModelString(&b, text, len, "mem.yaml", &err), ASW_OK, "%s", err.msg);

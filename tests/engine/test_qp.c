@@ -16,28 +16,11 @@
 
 #include "qp.h"
 #include "ref_lp.h"
+#include "ref_qp.h"
+#include "rng.h"
 
 //------------------------------------------------------------------------------------------------
-// Random numbers (splitmix64), problem generators.
-
-typedef struct Rng_ {
-  uint64_t s;
-} Rng;
-
-static uint64_t rngNext(Rng* r) {
-  uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-static double rngUni(Rng* r) {
-  return (double)(rngNext(r) >> 11) * 0x1.0p-53;
-}
-
-static double rngRange(Rng* r, double lo, double hi) {
-  return lo + (hi - lo) * rngUni(r);
-}
+// Problem generators (random numbers: rng.h).
 
 typedef struct Prob_ {
   int n, k;
@@ -71,7 +54,7 @@ static void genProblem(Rng* r, Prob* p, int n, int k, double c) {
   p->n = n, p->k = k, p->c = c;
   genW(r, p->W, n, k);
   for (int i = 0; i < n; i++) {
-    double u = rngUni(r);
+    double u = rngUniform(r);
     p->atrue[i] = u < 0.2 ? 0 : (u < 0.3 ? c : rngRange(r, 0, c));
   }
   mulW(p->b, p->W, p->atrue, n, k);
@@ -356,60 +339,12 @@ static int refActiveSet(double* a, double* nu, const Prob* p) {
 }
 
 //------------------------------------------------------------------------------------------------
-// NLopt SLSQP reference: min sum a^2 / 2 (pexp = 2) or sum a^pexp, s.t. W a = b, 0 <= a <= c.
-
-typedef struct NlData_ {
-  const Prob* p;
-  double pexp;
-} NlData;
-
-static double nlObjective(unsigned n, const double* x, double* grad, void* data) {
-  const NlData* d = data;
-  double f = 0;
-  for (unsigned i = 0; i < n; i++) {
-    double xi = fmax(x[i], 0);
-    if (d->pexp == 2) {
-      f += 0.5 * xi * xi;
-      if (grad) grad[i] = xi;
-    } else {
-      f += pow(xi, d->pexp);
-      if (grad) grad[i] = d->pexp * pow(xi, d->pexp - 1);
-    }
-  }
-  return f;
-}
-
-static void nlEquality(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                       void* data) {
-  const NlData* d = data;
-  for (unsigned j = 0; j < m; j++) {
-    double s = 0;
-    for (unsigned i = 0; i < n; i++) {
-      s += d->p->W[j * n + i] * x[i];
-      if (grad) grad[j * n + i] = d->p->W[j * n + i];
-    }
-    result[j] = s - d->p->b[j];
-  }
-}
+// NLopt SLSQP reference (tests/common/ref_qp.c): min sum a^2 / 2 (pexp = 2) or sum a^pexp,
+// s.t. W a = b, 0 <= a <= c.
 
 static nlopt_result slsqp(double* a, const Prob* p, double pexp) {
-  nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, (unsigned)p->n);
-  double lb[ASW_QP_MAXN], ub[ASW_QP_MAXN], tol[ASW_QP_MAXK], f;
-  for (int i = 0; i < p->n; i++)
-    lb[i] = 0, ub[i] = p->c, a[i] = 0.5 * p->c;
-  for (int j = 0; j < p->k; j++)
-    tol[j] = 1e-13 * probScale(p);
-  NlData d = {p, pexp};
-  nlopt_set_lower_bounds(o, lb);
-  nlopt_set_upper_bounds(o, ub);
-  nlopt_set_min_objective(o, nlObjective, &d);
-  nlopt_add_equality_mconstraint(o, (unsigned)p->k, nlEquality, &d, tol);
-  nlopt_set_xtol_rel(o, 1e-15);
-  nlopt_set_ftol_rel(o, 1e-16);
-  nlopt_set_maxeval(o, 3000);
-  nlopt_result res = nlopt_optimize(o, a, &f);
-  nlopt_destroy(o);
-  return res;
+  const refQpOptions o = {p->c, pexp, 1e-13 * probScale(p), 1e-15, 1e-16, 3000};
+  return ref_qpSlsqp(a, NULL, p->W, p->b, p->n, p->k, &o);
 }
 
 //------------------------------------------------------------------------------------------------
@@ -861,17 +796,17 @@ typedef struct Lp_ {
 // 2: infeasible by construction (two equal rows with different right-hand sides).
 static void genLp(Rng* r, Lp* lp, int kind) {
   memset(lp, 0, sizeof(*lp));
-  const int m = 1 + (int)(rngUni(r) * 8), n = m + 1 + (int)(rngUni(r) * (72 - m));
+  const int m = 1 + (int)(rngUniform(r) * 8), n = m + 1 + (int)(rngUniform(r) * (72 - m));
   lp->m = m, lp->n = n;
   double x0[ASW_LP_MAXN];
   for (int j = 0; j < n; j++) {
     for (int i = 0; i < m; i++) {
-      lp->A[i * n + j] = rngUni(r) < 0.3 ? 0 : rngRange(r, -1, 1);
+      lp->A[i * n + j] = rngUniform(r) < 0.3 ? 0 : rngRange(r, -1, 1);
     }
     lp->l[j] = rngRange(r, -2, 0.5);
-    double v = rngUni(r);
+    double v = rngUniform(r);
     lp->u[j] = v < 0.2 ? HUGE_VAL : (v < 0.25 ? lp->l[j] : lp->l[j] + rngRange(r, 0.1, 3));
-    double w = rngUni(r);
+    double w = rngUniform(r);
     if (w < 0.3) {
       x0[j] = lp->l[j];
     } else if (w < 0.45 && isfinite(lp->u[j])) {
@@ -1162,7 +1097,7 @@ Test(qp, lp_degenerate) {
     genLp(&rng, &lp, 0);
     double x0[ASW_LP_MAXN];
     for (int j = 0; j < lp.n; j++) {
-      x0[j] = (rngUni(&rng) < 0.5 || !isfinite(lp.u[j])) ? lp.l[j] : lp.u[j];
+      x0[j] = (rngUniform(&rng) < 0.5 || !isfinite(lp.u[j])) ? lp.l[j] : lp.u[j];
     }
     for (int i = 0; i < lp.m; i++) {
       double s = 0;

@@ -13,29 +13,13 @@
 #include <unistd.h>
 
 #include "aswg.h"
+#include "rng.h"
 
 //------------------------------------------------------------------------------------------------
 // Helpers: random numbers, vectors, temporary directory
 
 static const double kPi = 3.14159265358979323846;
 #define NAN_D ((double)NAN)  // NAN is a float constant
-
-// splitmix64: a fixed-seed generator, so every run samples the same points.
-typedef struct {
-  uint64_t s;
-} Rng;
-
-static double rngUniform(Rng* r) {
-  uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return (double)(z >> 11) * 0x1.0p-53;
-}
-
-static double rngRange(Rng* r, double lo, double hi) {
-  return lo + (hi - lo) * rngUniform(r);
-}
 
 // n points uniform in the ball of the given centre and radius (n x 3).
 static double* ballPoints(Rng* r, size_t n, const double c[3], double radius) {

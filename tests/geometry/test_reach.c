@@ -15,6 +15,7 @@
 #include "armsweep.h"
 #include "aswg.h"
 #include "clearance.h"
+#include "fixtures.h"
 #include "kinematics.h"
 #include "reach.h"
 
@@ -24,16 +25,10 @@ static const double kDeg = 3.14159265358979323846 / 180;
 //------------------------------------------------------------------------------------------------
 // Helpers
 
-// Path of a file in the repository ($ASW_ROOT, set by tests/run.sh, or the working directory).
-static void repoPath(char* out, size_t n, const char* rel) {
-  const char* root = getenv("ASW_ROOT");
-  snprintf(out, n, "%s/%s", root && *root ? root : ".", rel);
-}
-
 static void loadPaper(aswModel* m) {
   char path[1024];
   aswError err;
-  repoPath(path, sizeof(path), "engine/models/paper.yaml");
+  fixture_path(path, sizeof(path), "engine/models/paper.yaml");
   cr_assert_eq(asw_loadModel(m, path, &err), ASW_OK, "%s", err.msg);
 }
 
@@ -97,7 +92,7 @@ static void jointPoint(double out[3], const aswBodies* b, int k, const double s[
 static aswgClearance* defaultClearance(const aswCockpit* c, aswgMesh** fixed, aswgMesh** rim) {
   char path[1024];
   aswError err;
-  repoPath(path, sizeof(path), "geometry/cockpit-default.off");
+  fixture_path(path, sizeof(path), "geometry/cockpit-default.off");
   cr_assert_eq(aswg_meshLoad(fixed, path, 0.001, &err), ASW_OK, "%s", err.msg);
   cr_assert_eq(aswg_rimMesh(rim, c, ASWG_RIM_TUBE, &err), ASW_OK, "%s", err.msg);
   const aswgPart parts[2] = {{*fixed, "cockpit-default.off", ASWG_PART_FIXED},
@@ -506,7 +501,7 @@ Test(reach, rim_file_matches_rim_mesh) {
   char path[1024];
   aswError err;
   aswgMesh *file = NULL, *code = NULL;
-  repoPath(path, sizeof(path), "geometry/cockpit-default-rim.off");
+  fixture_path(path, sizeof(path), "geometry/cockpit-default-rim.off");
   cr_assert_eq(aswg_meshLoad(&file, path, 0.001, &err), ASW_OK, "%s", err.msg);
   cr_assert_eq(aswg_rimMesh(&code, &c, ASWG_RIM_TUBE, &err), ASW_OK, "%s", err.msg);
   cr_assert_eq(aswg_meshTriangleCount(file), aswg_meshTriangleCount(code));

@@ -11,21 +11,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fixtures.h"
 #include "profile.h"
 #include "study.h"
-
-static const char* modelsDir(void) {
-  static char dir[2048];
-  const char* root = getenv("ASW_ROOT");
-  snprintf(dir, sizeof(dir), "%s/engine/models", root ? root : ".");
-  return dir;
-}
 
 static aswStatus loadSubject(aswsStudy* s, const char* strength, aswError* err) {
   char text[1024];
   snprintf(text, sizeof(text),
            "study: p\nmodel: corrected\nsubjects:\n  - name: s\n    strength: %s\n", strength);
-  return asws_loadStudyString(s, text, strlen(text), "p.yaml", ".", modelsDir(), err);
+  return asws_loadStudyString(s, text, strlen(text), "p.yaml", ".", fixture_modelsDir(), err);
 }
 
 static int muscle(const aswsStudy* s, const char* name) {
@@ -96,7 +90,7 @@ Test(profile, motor_level_factors_by_hand) {
     aswModel base;
     aswError e2;
     char path[2100];
-    snprintf(path, sizeof(path), "%s/corrected.yaml", modelsDir());
+    snprintf(path, sizeof(path), "%s/corrected.yaml", fixture_modelsDir());
     cr_assert(asw_loadModel(&base, path, &e2) == ASW_OK);
     const int d = muscle(&s, "deltoid");
     cr_expect_float_eq(s.subjects[0].model.mus[d].F0, base.mus[d].F0 * h[k].deltoid, 1e-9);
@@ -166,8 +160,8 @@ Test(profile, shipped_profiles_by_name_and_as_files) {
   for (size_t k = 0; k < sizeof(names) / sizeof(names[0]); k++) {
     aswsSubject sj;
     aswError err;
-    cr_expect(asws_loadProfile(&sj, names[k], modelsDir(), &err) == ASW_OK, "%s: %s", names[k],
-              err.msg);
+    cr_expect(asws_loadProfile(&sj, names[k], fixture_modelsDir(), &err) == ASW_OK, "%s: %s",
+              names[k], err.msg);
     cr_expect_str_eq(sj.name, names[k]);
     cr_expect(sj.strength_sd > 0 && sj.strength_sd < 1, "%s: sd %g", names[k], sj.strength_sd);
   }
@@ -177,8 +171,8 @@ Test(profile, shipped_profiles_by_name_and_as_files) {
       "body_mass_kg: 80}\n";
   aswsStudy s;
   aswError err;
-  cr_assert(asws_loadStudyString(&s, text, strlen(text), "p.yaml", ".", modelsDir(), &err) ==
-                ASW_OK,
+  cr_assert(asws_loadStudyString(&s, text, strlen(text), "p.yaml", ".", fixture_modelsDir(),
+                                 &err) == ASW_OK,
             "%s", err.msg);
   cr_expect_str_eq(s.subjects[0].name, "c6_left");
   cr_expect(s.subjects[0].side == ASW_LEFT && s.subjects[0].stature == 1.8);
@@ -186,12 +180,12 @@ Test(profile, shipped_profiles_by_name_and_as_files) {
   asws_freeStudy(&s);
   const char* twice =
       "study: p\nsubjects:\n  - {profile: c6_tetraplegia, strength: {all: 0.5}}\n";
-  cr_expect(asws_loadStudyString(&s, twice, strlen(twice), "p.yaml", ".", modelsDir(), &err) !=
-            ASW_OK);
+  cr_expect(asws_loadStudyString(&s, twice, strlen(twice), "p.yaml", ".", fixture_modelsDir(),
+                                 &err) != ASW_OK);
   cr_expect(strstr(err.msg, "p.yaml:3:") && strstr(err.msg, "takes its strength from the profile"),
             "%s", err.msg);
   const char* missing = "study: p\nsubjects:\n  - {profile: c9_tetraplegia}\n";
-  cr_expect(asws_loadStudyString(&s, missing, strlen(missing), "p.yaml", ".", modelsDir(), &err) ==
-            ASW_ERR_IO);
+  cr_expect(asws_loadStudyString(&s, missing, strlen(missing), "p.yaml", ".", fixture_modelsDir(),
+                                 &err) == ASW_ERR_IO);
   cr_expect(strstr(err.msg, "cannot read the profile"), "%s", err.msg);
 }

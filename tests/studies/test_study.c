@@ -1,35 +1,25 @@
 // test_study.c: study files (studies/study.c), case expansion, Latin hypercube, SHA-256, the
 // malformed-study corpus (tests/studies/bad/EXPECTED) and a tiny run through asws_run.
 #include <criterion/criterion.h>
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "fixtures.h"
 #include "study.h"
-
-static const char* root(void) {
-  const char* r = getenv("ASW_ROOT");
-  return r && *r ? r : ".";
-}
-
-static char models[1024];
-
-static const char* modelsDir(void) {
-  snprintf(models, sizeof(models), "%s/engine/models", root());
-  return models;
-}
 
 static void load(aswsStudy* s, const char* text) {
   aswError err;
-  aswStatus st = asws_loadStudyString(s, text, strlen(text), "test.yaml", root(), modelsDir(), &err);
+  aswStatus st = asws_loadStudyString(s, text, strlen(text), "test.yaml", fixture_root(),
+                                      fixture_modelsDir(), &err);
   cr_assert_eq(st, ASW_OK, "study did not load:\n%s", err.msg);
 }
 
 static aswStatus loadFail(const char* text, aswError* err) {
   aswsStudy s;
-  aswStatus st = asws_loadStudyString(&s, text, strlen(text), "test.yaml", root(), modelsDir(), err);
+  aswStatus st = asws_loadStudyString(&s, text, strlen(text), "test.yaml", fixture_root(),
+                                      fixture_modelsDir(), err);
   asws_freeStudy(&s);
   return st;
 }
@@ -263,69 +253,21 @@ Test(study, subject_profile_applied) {
 //------------------------------------------------------------------------------------------------
 // The malformed-study corpus: each file's message, no crash, the study left empty.
 
-static char* readAll(const char* path, size_t* len) {
-  FILE* f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char* b = malloc((size_t)n + 1);
-  if (b && fread(b, 1, (size_t)n, f) != (size_t)n) n = 0;
-  if (b) b[n] = '\0';
-  fclose(f);
-  *len = (size_t)n;
-  return b;
+// One malformed study: refused with the expected message and the study left empty.
+static void badStudy(const char* path, const char* name, const char* want) {
+  aswsStudy s;
+  aswError err;
+  aswStatus st = asws_loadStudy(&s, path, fixture_modelsDir(), &err);
+  cr_expect(st < 0, "%s: loaded without error", name);
+  cr_expect(s.subjects == NULL && s.ncases == 0, "%s: study not empty on failure", name);
+  cr_expect(strstr(err.msg, want) != NULL, "%s:\n  message: %s\n  expected: %s", name, err.msg,
+            want);
+  fixture_expectWhere(err.where, path, want, name);
+  asws_freeStudy(&s);
 }
 
 Test(study, bad_corpus) {
-  char dir[600], list[700];
-  snprintf(dir, sizeof(dir), "%s/tests/studies/bad", root());
-  snprintf(list, sizeof(list), "%s/EXPECTED", dir);
-  size_t len;
-  char* text = readAll(list, &len);
-  cr_assert(text != NULL, "cannot read %s", list);
-  char names[128][64];
-  int nfiles = 0;
-  char* save = NULL;
-  for (char* line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
-    if (line[0] == '#' || line[0] == '\0') continue;
-    char* sp = strpbrk(line, " \t");
-    cr_assert(sp != NULL, "EXPECTED line without a message: '%s'", line);
-    *sp = '\0';
-    const char* want = sp + 1;
-    while (*want == ' ' || *want == '\t') want++;
-    cr_assert(nfiles < 128);
-    snprintf(names[nfiles++], 64, "%s", line);
-    char path[800];
-    snprintf(path, sizeof(path), "%s/%s", dir, line);
-    aswsStudy s;
-    aswError err;
-    aswStatus st = asws_loadStudy(&s, path, modelsDir(), &err);
-    cr_expect(st < 0, "%s: loaded without error", line);
-    cr_expect(s.subjects == NULL && s.ncases == 0, "%s: study not empty on failure", line);
-    cr_expect(strstr(err.msg, want) != NULL, "%s:\n  message: %s\n  expected: %s", line, err.msg,
-              want);
-    int l, c;
-    if (sscanf(want, ":%d:%d:", &l, &c) == 2) {
-      char where[900];
-      snprintf(where, sizeof(where), "%s:%d:%d", path, l, c);
-      cr_expect_str_eq(err.where, where, "%s: where", line);
-    }
-    asws_freeStudy(&s);
-  }
-  free(text);
-  cr_expect_geq(nfiles, 30, "at least 30 malformed studies");
-  DIR* d = opendir(dir);
-  cr_assert(d != NULL);
-  struct dirent* e;
-  while ((e = readdir(d)) != NULL) {
-    size_t n = strlen(e->d_name);
-    if (n < 5 || strcmp(e->d_name + n - 5, ".yaml") != 0) continue;
-    int listed = 0;
-    for (int i = 0; i < nfiles; i++) listed |= strcmp(names[i], e->d_name) == 0;
-    cr_expect(listed, "%s is not listed in EXPECTED", e->d_name);
-  }
-  closedir(d);
+  fixture_corpus("tests/studies/bad", 30, badStudy);
 }
 
 Test(study, messages_name_input) {
@@ -341,10 +283,10 @@ Test(study, shipped_studies_load) {
                          "disability-profiles.yaml", "overnight.yaml"};
   for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++) {
     char path[800];
-    snprintf(path, sizeof(path), "%s/studies/%s", root(), files[i]);
+    snprintf(path, sizeof(path), "%s/studies/%s", fixture_root(), files[i]);
     aswsStudy s;
     aswError err;
-    aswStatus st = asws_loadStudy(&s, path, modelsDir(), &err);
+    aswStatus st = asws_loadStudy(&s, path, fixture_modelsDir(), &err);
     cr_expect_eq(st, ASW_OK, "%s:\n%s", files[i], err.msg);
     if (st == ASW_OK && strcmp(files[i], "overnight.yaml") == 0) {
       cr_expect_gt(s.ncases, 100000, "the overnight study has hundreds of thousands of cases");

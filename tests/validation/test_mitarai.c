@@ -20,16 +20,10 @@
 #include <string.h>
 
 #include "armsweep.h"
+#include "fixtures.h"
 #include "study.h"
 
 static const double KGFM = 9.80665;  // N m per kgf m
-
-static const char* modelsDir(void) {
-  static char dir[2048];
-  const char* root = getenv("ASW_ROOT");
-  snprintf(dir, sizeof(dir), "%s/engine/models", root ? root : ".");
-  return dir;
-}
 
 // The subject of a one-line ISNCSCI profile at the given spared strength (<= 0: the default).
 static void sciSubject(aswsStudy* s, const char* level, double spared) {
@@ -40,7 +34,8 @@ static void sciSubject(aswsStudy* s, const char* level, double spared) {
            "  - {name: sci, strength: {isncsci: {level: %s}%s}}\n",
            level, sp);
   aswError err;
-  aswStatus st = asws_loadStudyString(s, text, strlen(text), "mitarai", ".", modelsDir(), &err);
+  aswStatus st =
+      asws_loadStudyString(s, text, strlen(text), "mitarai", ".", fixture_modelsDir(), &err);
   cr_assert(st == ASW_OK, "%s", err.msg);
 }
 
