@@ -121,18 +121,133 @@ void ref_defaultOptions(refOptions* o) {
 }
 
 //------------------------------------------------------------------------------------------------
+// What both formulations share: min H(x) s.t. c(x) = 0 in a chart x about a point, the last
+// evaluation cached (the objective and the constraints ask for the same x), and the SLSQP
+// passes, each restarted in a new chart at the point the previous one reached.
+
+typedef struct RefProb_ RefProb;
+// H, its gradient, c and its Jacobian at x (gradients exact in the chart's coordinates).
+typedef void (*refEvalFn)(RefProb* pr, const double* x);
+// The coordinates of the chart's origin.
+typedef void (*refOriginFn)(const RefProb* pr, double* x);
+// Moves the chart's origin to the point x.
+typedef void (*refRecenterFn)(RefProb* pr, const double* x);
+
+struct RefProb_ {
+  const aswModel* m;
+  const aswGrip* g;
+  int nx, neq;  // variables, equations
+  refEvalFn eval;
+  refOriginFn origin;
+  refRecenterFn recenter;
+  int evals;
+  int have;  // the cache holds x
+  double x[ASW_NQ];
+  double H, grad[ASW_NQ];
+  double c[ASW_NEQ], C[ASW_NEQ * ASW_NQ];
+};
+
+static RefProb refProb(const aswModel* m, const aswGrip* g, int nx, int neq, refEvalFn eval,
+                       refOriginFn origin, refRecenterFn recenter) {
+  return (RefProb){.m = m, .g = g, .nx = nx, .neq = neq, .eval = eval, .origin = origin,
+                   .recenter = recenter};
+}
+
+static void refEval(RefProb* pr, const double* x) {
+  if (pr->have && memcmp(x, pr->x, sizeof(double) * (size_t)pr->nx) == 0) return;
+  pr->eval(pr, x);
+  memcpy(pr->x, x, sizeof(double) * (size_t)pr->nx);
+  pr->have = 1;
+}
+
+static double refObjective(unsigned n, const double* x, double* grad, void* data) {
+  RefProb* pr = data;
+  refEval(pr, x);
+  pr->evals++;
+  if (grad) memcpy(grad, pr->grad, sizeof(double) * n);
+  return pr->H;
+}
+
+static void refConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                           void* data) {
+  RefProb* pr = data;
+  refEval(pr, x);
+  memcpy(result, pr->c, sizeof(double) * m);
+  if (grad) memcpy(grad, pr->C, sizeof(double) * m * n);
+}
+
+// H at the angles alpha and its gradient dH/dalpha dalpha/dx (dalpha: 9 x nx).
+static void ergonomicAt(RefProb* pr, const double* alpha, const double* dalpha) {
+  double dH[ASW_NANGLE];
+  pr->H = asw_ergonomic(pr->m, alpha, dH);
+  for (int j = 0; j < pr->nx; j++) {
+    double s = 0;
+    for (int i = 0; i < ASW_NANGLE; i++)
+      s += dH[i] * dalpha[i * pr->nx + j];
+    pr->grad[j] = s;
+  }
+}
+
+static double norm(const double* v, int n) {
+  double s = 0;
+  for (int i = 0; i < n; i++)
+    s += v[i] * v[i];
+  return sqrt(s);
+}
+
+// SLSQP passes from the chart's origin until H stops decreasing or opt->maxpass have run (opt
+// NULL: ref_defaultOptions); on return the chart's origin is the solution and the cache holds it.
+static int refSolve(RefProb* pr, const refOptions* opt, refInfo* info) {
+  refOptions def;
+  if (!opt) {
+    ref_defaultOptions(&def);
+    opt = &def;
+  }
+  double tol[ASW_NEQ];
+  for (int i = 0; i < pr->neq; i++)
+    tol[i] = opt->ctol;
+  int res = NLOPT_FAILURE, pass = 0;
+  double Hprev = 0;
+  for (pass = 0; pass < opt->maxpass; pass++) {
+    nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, (unsigned)pr->nx);
+    if (!o) return NLOPT_OUT_OF_MEMORY;
+    nlopt_set_min_objective(o, refObjective, pr);
+    nlopt_add_equality_mconstraint(o, (unsigned)pr->neq, refConstraints, pr, tol);
+    nlopt_set_xtol_rel(o, opt->xtol_rel);
+    nlopt_set_ftol_rel(o, opt->ftol_rel);
+    nlopt_set_maxeval(o, opt->maxeval);
+    double x[ASW_NQ], f = 0;
+    pr->origin(pr, x);
+    pr->have = 0;
+    res = nlopt_optimize(o, x, &f);
+    nlopt_destroy(o);
+    // New chart at the point reached.
+    pr->recenter(pr, x);
+    pr->have = 0;
+    pr->origin(pr, x);
+    refEval(pr, x);
+    if (pass > 0 && !(pr->H < Hprev - 1e-15 * fmax(1, fabs(Hprev)))) {
+      pass++;
+      break;
+    }
+    Hprev = pr->H;
+  }
+  if (info) {
+    info->result = res;
+    info->evals = pr->evals;
+    info->passes = pass;
+    info->H = pr->H;
+    info->residual = norm(pr->c, pr->neq);
+  }
+  return res;
+}
+
+//------------------------------------------------------------------------------------------------
 // Body coordinates: x = (r_k, phi_k) for k = 0..3, R_k = exp([phi_k]x) R_k^0.
 
 typedef struct {
-  const aswModel* m;
-  const aswGrip* g;
-  aswBodies b0;
-  int evals;
-  // Cache of the last evaluation (objective and constraints share it).
-  int have;
-  double x[ASW_NQ];
-  double H, grad[ASW_NQ];
-  double phi[ASW_NEQ], phiq[ASW_NEQ * ASW_NQ];
+  RefProb base;
+  aswBodies b0;  // the chart's origin
 } BodyProb;
 
 static void bodiesAt(const BodyProb* pr, const double* x, aswBodies* b, double J[ASW_NBODY][9]) {
@@ -146,115 +261,44 @@ static void bodiesAt(const BodyProb* pr, const double* x, aswBodies* b, double J
   }
 }
 
-static void bodyEval(BodyProb* pr, const double* x) {
-  if (pr->have && memcmp(x, pr->x, sizeof(pr->x)) == 0) return;
+static void bodyEval(RefProb* base, const double* x) {
+  BodyProb* pr = (BodyProb*)base;
   aswBodies b;
-  double J[ASW_NBODY][9], alpha[ASW_NANGLE], dalpha[ASW_NANGLE * ASW_NQ], dH[ASW_NANGLE];
+  double J[ASW_NBODY][9], alpha[ASW_NANGLE], dalpha[ASW_NANGLE * ASW_NQ];
   bodiesAt(pr, x, &b, J);
-  asw_angles(pr->m, &b, alpha, dalpha);
-  pr->H = asw_ergonomic(pr->m, alpha, dH);
-  for (int j = 0; j < ASW_NQ; j++) {
-    double s = 0;
-    for (int i = 0; i < ASW_NANGLE; i++)
-      s += dH[i] * dalpha[i * ASW_NQ + j];
-    pr->grad[j] = s;
-  }
-  asw_constraints(pr->m, &b, pr->g, pr->phi, pr->phiq);
+  asw_angles(base->m, &b, alpha, dalpha);
+  ergonomicAt(base, alpha, dalpha);
+  asw_constraints(base->m, &b, base->g, base->c, base->C);
   for (int k = 0; k < ASW_NBODY; k++) {
-    chainRow(pr->grad + 6 * k + 3, J[k]);
+    chainRow(base->grad + 6 * k + 3, J[k]);
     for (int r = 0; r < ASW_NEQ; r++)
-      chainRow(pr->phiq + r * ASW_NQ + 6 * k + 3, J[k]);
+      chainRow(base->C + r * ASW_NQ + 6 * k + 3, J[k]);
   }
-  memcpy(pr->x, x, sizeof(pr->x));
-  pr->have = 1;
 }
 
-static double bodyObjective(unsigned n, const double* x, double* grad, void* data) {
-  BodyProb* pr = data;
-  bodyEval(pr, x);
-  pr->evals++;
-  if (grad) memcpy(grad, pr->grad, sizeof(double) * n);
-  return pr->H;
+// The chart's origin: the positions of b0, no rotation.
+static void bodyOrigin(const RefProb* base, double* x) {
+  const BodyProb* pr = (const BodyProb*)base;
+  for (int k = 0; k < ASW_NBODY; k++) {
+    for (int c = 0; c < 3; c++) {
+      x[6 * k + c] = pr->b0.pos[k][c];
+      x[6 * k + 3 + c] = 0;
+    }
+  }
 }
 
-static void bodyConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                            void* data) {
-  BodyProb* pr = data;
-  (void)n;
-  bodyEval(pr, x);
-  memcpy(result, pr->phi, sizeof(double) * m);
-  if (grad) memcpy(grad, pr->phiq, sizeof(double) * m * ASW_NQ);
-}
-
-static double norm(const double* v, int n) {
-  double s = 0;
-  for (int i = 0; i < n; i++)
-    s += v[i] * v[i];
-  return sqrt(s);
+static void bodyRecenter(RefProb* base, const double* x) {
+  BodyProb* pr = (BodyProb*)base;
+  aswBodies b;
+  bodiesAt(pr, x, &b, NULL);
+  pr->b0 = b;
 }
 
 int ref_solveBodies(const aswModel* m, const aswGrip* g, const aswBodies* start,
                     const refOptions* opt, aswBodies* out, refInfo* info) {
-  refOptions defo;
-  if (!opt) {
-    ref_defaultOptions(&defo);
-    opt = &defo;
-  }
-  BodyProb pr;
-  memset(&pr, 0, sizeof(pr));
-  pr.m = m;
-  pr.g = g;
-  pr.b0 = *start;
-  double tol[ASW_NEQ];
-  for (int i = 0; i < ASW_NEQ; i++)
-    tol[i] = opt->ctol;
-  int res = NLOPT_FAILURE, pass = 0;
-  double Hprev = 0;
-  for (pass = 0; pass < opt->maxpass; pass++) {
-    nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, ASW_NQ);
-    if (!o) return NLOPT_OUT_OF_MEMORY;
-    nlopt_set_min_objective(o, bodyObjective, &pr);
-    nlopt_add_equality_mconstraint(o, ASW_NEQ, bodyConstraints, &pr, tol);
-    nlopt_set_xtol_rel(o, opt->xtol_rel);
-    nlopt_set_ftol_rel(o, opt->ftol_rel);
-    nlopt_set_maxeval(o, opt->maxeval);
-    double x[ASW_NQ], f = 0;
-    for (int k = 0; k < ASW_NBODY; k++) {
-      for (int c = 0; c < 3; c++) {
-        x[6 * k + c] = pr.b0.pos[k][c];
-        x[6 * k + 3 + c] = 0;
-      }
-    }
-    pr.have = 0;
-    res = nlopt_optimize(o, x, &f);
-    nlopt_destroy(o);
-    // New chart at the point reached.
-    aswBodies b;
-    bodiesAt(&pr, x, &b, NULL);
-    pr.b0 = b;
-    pr.have = 0;
-    double z[ASW_NQ];
-    for (int k = 0; k < ASW_NBODY; k++) {
-      for (int c = 0; c < 3; c++) {
-        z[6 * k + c] = b.pos[k][c];
-        z[6 * k + 3 + c] = 0;
-      }
-    }
-    bodyEval(&pr, z);
-    if (pass > 0 && !(pr.H < Hprev - 1e-15 * fmax(1, fabs(Hprev)))) {
-      pass++;
-      break;
-    }
-    Hprev = pr.H;
-  }
+  BodyProb pr = {refProb(m, g, ASW_NQ, ASW_NEQ, bodyEval, bodyOrigin, bodyRecenter), *start};
+  int res = refSolve(&pr.base, opt, info);
   if (out) *out = pr.b0;
-  if (info) {
-    info->result = res;
-    info->evals = pr.evals;
-    info->passes = pass;
-    info->H = pr.H;
-    info->residual = norm(pr.phi, ASW_NEQ);
-  }
   return res;
 }
 
@@ -262,103 +306,40 @@ int ref_solveBodies(const aswModel* m, const aswGrip* g, const aswBodies* start,
 // Joint coordinates: pose = aswk_step(p0, x).
 
 typedef struct {
-  const aswModel* m;
-  const aswGrip* g;
-  aswPose p0;
-  int evals;
-  int have;
-  double x[ASW_NDOF];
-  double H, grad[ASW_NDOF];
-  double gr[ASW_NGRIP], G[ASW_NGRIP * ASW_NDOF];
+  RefProb base;
+  aswPose p0;  // the chart's origin
 } JointProb;
 
-static void jointEval(JointProb* pr, const double* x) {
-  if (pr->have && memcmp(x, pr->x, sizeof(pr->x)) == 0) return;
+static void jointEval(RefProb* base, const double* x) {
+  JointProb* pr = (JointProb*)base;
   aswPose p = pr->p0;
   aswKin k;
-  double J[9], alpha[ASW_NANGLE], dalpha[ASW_NANGLE * ASW_NDOF], dH[ASW_NANGLE];
+  double J[9], alpha[ASW_NANGLE], dalpha[ASW_NANGLE * ASW_NDOF];
   aswk_step(&p, x);
-  aswk_forward(pr->m, &p, &k);
-  aswk_angles(pr->m, &k, alpha, dalpha);
-  pr->H = asw_ergonomic(pr->m, alpha, dH);
-  for (int j = 0; j < ASW_NDOF; j++) {
-    double s = 0;
-    for (int i = 0; i < ASW_NANGLE; i++)
-      s += dH[i] * dalpha[i * ASW_NDOF + j];
-    pr->grad[j] = s;
-  }
-  aswk_grip(&k, pr->g, pr->gr, pr->G);
+  aswk_forward(base->m, &p, &k);
+  aswk_angles(base->m, &k, alpha, dalpha);
+  ergonomicAt(base, alpha, dalpha);
+  aswk_grip(&k, base->g, base->c, base->C);
   ref_leftJacobian(J, x);
-  chainRow(pr->grad, J);
+  chainRow(base->grad, J);
   for (int r = 0; r < ASW_NGRIP; r++)
-    chainRow(pr->G + r * ASW_NDOF, J);
-  memcpy(pr->x, x, sizeof(pr->x));
-  pr->have = 1;
+    chainRow(base->C + r * ASW_NDOF, J);
 }
 
-static double jointObjective(unsigned n, const double* x, double* grad, void* data) {
-  JointProb* pr = data;
-  jointEval(pr, x);
-  pr->evals++;
-  if (grad) memcpy(grad, pr->grad, sizeof(double) * n);
-  return pr->H;
+// The chart's origin: no step from p0.
+static void jointOrigin(const RefProb* base, double* x) {
+  memset(x, 0, sizeof(double) * (size_t)base->nx);
 }
 
-static void jointConstraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                             void* data) {
-  JointProb* pr = data;
-  (void)n;
-  jointEval(pr, x);
-  memcpy(result, pr->gr, sizeof(double) * m);
-  if (grad) memcpy(grad, pr->G, sizeof(double) * m * ASW_NDOF);
+static void jointRecenter(RefProb* base, const double* x) {
+  aswk_step(&((JointProb*)base)->p0, x);
 }
 
 int ref_solveJoints(const aswModel* m, const aswGrip* g, const aswPose* start,
                     const refOptions* opt, aswPose* out, refInfo* info) {
-  refOptions defo;
-  if (!opt) {
-    ref_defaultOptions(&defo);
-    opt = &defo;
-  }
-  JointProb pr;
-  memset(&pr, 0, sizeof(pr));
-  pr.m = m;
-  pr.g = g;
-  pr.p0 = *start;
-  double tol[ASW_NGRIP];
-  for (int i = 0; i < ASW_NGRIP; i++)
-    tol[i] = opt->ctol;
-  int res = NLOPT_FAILURE, pass = 0;
-  double Hprev = 0;
-  const double zero[ASW_NDOF] = {0};
-  for (pass = 0; pass < opt->maxpass; pass++) {
-    nlopt_opt o = nlopt_create(NLOPT_LD_SLSQP, ASW_NDOF);
-    if (!o) return NLOPT_OUT_OF_MEMORY;
-    nlopt_set_min_objective(o, jointObjective, &pr);
-    nlopt_add_equality_mconstraint(o, ASW_NGRIP, jointConstraints, &pr, tol);
-    nlopt_set_xtol_rel(o, opt->xtol_rel);
-    nlopt_set_ftol_rel(o, opt->ftol_rel);
-    nlopt_set_maxeval(o, opt->maxeval);
-    double x[ASW_NDOF] = {0}, f = 0;
-    pr.have = 0;
-    res = nlopt_optimize(o, x, &f);
-    nlopt_destroy(o);
-    aswk_step(&pr.p0, x);
-    pr.have = 0;
-    jointEval(&pr, zero);
-    if (pass > 0 && !(pr.H < Hprev - 1e-15 * fmax(1, fabs(Hprev)))) {
-      pass++;
-      break;
-    }
-    Hprev = pr.H;
-  }
+  JointProb pr = {refProb(m, g, ASW_NDOF, ASW_NGRIP, jointEval, jointOrigin, jointRecenter),
+                  *start};
+  int res = refSolve(&pr.base, opt, info);
   if (out) *out = pr.p0;
-  if (info) {
-    info->result = res;
-    info->evals = pr.evals;
-    info->passes = pass;
-    info->H = pr.H;
-    info->residual = norm(pr.gr, ASW_NGRIP);
-  }
   return res;
 }

@@ -41,7 +41,8 @@ void ref_defaultOptions(refOptions* o);
 
 // Posture in body coordinates from `start` (any bodies; need not satisfy Phi = 0).
 // Returns the nlopt_result of the last pass (> 0 success, NLOPT_ROUNDOFF_LIMITED possible at a
-// converged point; check info->residual). opt may be NULL for ref_defaultOptions.
+// converged point; check info->residual). opt may be NULL for ref_defaultOptions; out may be
+// start.
 int ref_solveBodies(const aswModel* m, const aswGrip* g, const aswBodies* start,
                     const refOptions* opt, aswBodies* out, refInfo* info);
 
