@@ -77,6 +77,33 @@ static void perturbBodies(aswBodies* b, int j, double h) {
   ref_mulMat3(b->R[k], E, b->R[k]);
 }
 
+// A random posture: the pose (fixture_randomPose), its kinematics (aswk_forward) and bodies
+// (asw_bodiesFromPose); with DRAW_GRIP then a grip target that the bodies satisfy
+// (gripAtBodies), with DRAW_OFF then the bodies moved off the constraint manifold (every body
+// coordinate by up to +-0.025).
+typedef struct {
+  aswPose p;
+  aswKin k;
+  aswBodies b;
+  aswGrip g;
+} Sample;
+
+enum { DRAW_NONE = 0, DRAW_POSE = 1, DRAW_GRIP = 2 | DRAW_POSE, DRAW_OFF = 4 | DRAW_POSE };
+
+static Sample randomSample(const aswModel* m, unsigned long long* rng, int draw) {
+  Sample x;
+  memset(&x, 0, sizeof(x));
+  fixture_randomPose(&x.p, rng);
+  aswk_forward(m, &x.p, &x.k);
+  asw_bodiesFromPose(m, &x.p, &x.b);
+  if ((draw & DRAW_GRIP) == DRAW_GRIP) gripAtBodies(m, &x.b, &x.g, rng);
+  if ((draw & DRAW_OFF) == DRAW_OFF) {
+    for (int j = 0; j < ASW_NQ; j++)
+      perturbBodies(&x.b, j, 0.05 * (fixture_rand(rng) - 0.5));
+  }
+  return x;
+}
+
 // Angle difference wrapped to (-pi, pi] (atan2 branch cuts).
 static double angleDiff(double a, double b) {
   double d = a - b;
@@ -87,6 +114,50 @@ static double angleDiff(double a, double b) {
   return d;
 }
 
+// A function of the bodies (and the grip target) whose derivatives are checked.
+typedef void (*BodyFn)(const aswModel* m, const aswBodies* b, const aswGrip* g, double* out);
+
+static void constraintsOf(const aswModel* m, const aswBodies* b, const aswGrip* g, double* out) {
+  asw_constraints(m, b, g, out, NULL);
+}
+
+static void anglesOf(const aswModel* m, const aswBodies* b, const aswGrip* g, double* out) {
+  (void)g;
+  asw_angles(m, b, out, NULL);
+}
+
+static void ergonomicOf(const aswModel* m, const aswBodies* b, const aswGrip* g, double* out) {
+  double a[ASW_NANGLE];
+  anglesOf(m, b, g, a);
+  out[0] = asw_ergonomic(m, a, NULL);
+}
+
+// Central differences of f (nf <= 22 outputs) over the 24 body coordinates at b, step h:
+// fd is nf x 24, row-major; with wrap the outputs are angles, differenced modulo 2 pi.
+static void fdBodies(double* fd, BodyFn f, int nf, int wrap, const aswModel* m, const aswBodies* b,
+                     const aswGrip* g, double h) {
+  for (int j = 0; j < ASW_NQ; j++) {
+    aswBodies bp = *b, bm = *b;
+    double fp[ASW_NEQ], fm[ASW_NEQ];
+    perturbBodies(&bp, j, h);
+    perturbBodies(&bm, j, -h);
+    f(m, &bp, g, fp);
+    f(m, &bm, g, fm);
+    for (int i = 0; i < nf; i++)
+      fd[i * ASW_NQ + j] = (wrap ? angleDiff(fp[i], fm[i]) : fp[i] - fm[i]) / (2 * h);
+  }
+}
+
+// The five-point stencil: the offset of its point t (0..3) in steps (-2, -1, +1, +2), and the
+// fourth-order central difference from the values there (exact for a quartic up to rounding).
+static double stencil(int t) {
+  return t < 2 ? t - 2 : t - 1;
+}
+
+static double fivePoint(const double f[4], double h) {
+  return (f[0] - 8 * f[1] + 8 * f[2] - f[3]) / (12 * h);
+}
+
 // Comparison of an analytic matrix with its central-difference estimate.
 typedef struct {
   double maxrel;   // max over entries |a - fd| / max(|fd|, floor)
@@ -95,9 +166,8 @@ typedef struct {
   double flipped;  // min over matrices of the entry-wise error of -A (a sign error is caught)
 } FdStat;
 
-static void fdInit(FdStat* s) {
-  s->maxrel = s->frobrel = 0;
-  s->minfd = s->flipped = INFINITY;
+static FdStat fdNew(void) {
+  return (FdStat){0, 0, INFINITY, INFINITY};
 }
 
 static const double FD_FLOOR = 1e-3;  // absolute floor of the entry-wise relative error
@@ -127,6 +197,28 @@ static void fdAssert(const FdStat* s, const char* what, double minnorm) {
   cr_assert(s->frobrel < FD_TOL, "%s: Frobenius error %.3e >= %.0e", what, s->frobrel, FD_TOL);
   cr_assert(s->minfd > minnorm, "%s: |FD| = %.3e: the check would be vacuous", what, s->minfd);
   cr_assert(s->flipped > 1, "%s: a sign error would not be caught (%.3e)", what, s->flipped);
+}
+
+// A derivative test: trial(m, x, rng, st, ctx) at NFD random postures x of the paper model
+// (randomSample with `draw`; DRAW_NONE: the trial draws its own), the random numbers drawn from
+// `seed`; st[0..nst) its comparisons, ctx what else it gathers.
+typedef void (*FdTrial)(const aswModel* m, const Sample* x, unsigned long long* rng, FdStat* st,
+                        void* ctx);
+
+static const int NFD = 60;  // random postures per derivative test
+
+static void fdTrials(unsigned long long seed, int draw, FdTrial trial, FdStat* st, int nst,
+                     void* ctx) {
+  aswModel m;
+  fixture_paperKinematics(&m);
+  unsigned long long rng = seed;
+  for (int i = 0; i < nst; i++)
+    st[i] = fdNew();
+  for (int t = 0; t < NFD; t++) {
+    Sample x;
+    if (draw != DRAW_NONE) x = randomSample(&m, &rng, draw);
+    trial(&m, &x, &rng, st, ctx);
+  }
 }
 
 // Singular values of A (rows x cols, rows >= cols, row-major) by one-sided Jacobi, descending.
@@ -234,14 +326,9 @@ Test(kinematics, rank_of_phiq) {
   unsigned long long rng = 0x5eed0001u;
   double minratio = INFINITY, maxphi = 0, maxjoint = 0, smin = INFINITY, smax = 0;
   for (int trial = 0; trial < 100; trial++) {
-    aswPose p;
-    aswBodies b;
-    aswGrip g;
-    fixture_randomPose(&p, &rng);
-    asw_bodiesFromPose(&m, &p, &b);
-    gripAtBodies(&m, &b, &g, &rng);
+    const Sample x = randomSample(&m, &rng, DRAW_GRIP);
     double phi[ASW_NEQ], phiq[ASW_NEQ * ASW_NQ], PT[ASW_NQ * ASW_NEQ], sv[ASW_NEQ];
-    asw_constraints(&m, &b, &g, phi, phiq);
+    asw_constraints(&m, &x.b, &x.g, phi, phiq);
     for (int i = 0; i < ASW_NEQ; i++)
       maxphi = fmax(maxphi, fabs(phi[i]));
     for (int i = 0; i < ASW_NJOINTEQ; i++)
@@ -314,138 +401,93 @@ Test(kinematics, joint_equations_hold_by_construction) {
 //------------------------------------------------------------------------------------------------
 // 2. Analytic derivatives against central differences
 
-static const int NFD = 60;  // random postures per derivative test
+// Phi_q, also at bodies off the constraint manifold (DRAW_OFF: Phi_q must hold everywhere).
+static void constraintJacobianTrial(const aswModel* m, const Sample* x, unsigned long long* rng,
+                                    FdStat* st, void* ctx) {
+  (void)rng, (void)ctx;
+  const double h = 1e-6;
+  double phi[ASW_NEQ], phiq[ASW_NEQ * ASW_NQ], fd[ASW_NEQ * ASW_NQ];
+  asw_constraints(m, &x->b, &x->g, phi, phiq);
+  fdBodies(fd, constraintsOf, ASW_NEQ, 0, m, &x->b, &x->g, h);
+  fdCompare(st, phiq, fd, ASW_NEQ * ASW_NQ);
+  // Row by row too, so that a sign error in one small row is not hidden by the others.
+  for (int i = 0; i < ASW_NEQ; i++)
+    fdCompare(st, phiq + i * ASW_NQ, fd + i * ASW_NQ, ASW_NQ);
+}
 
 Test(kinematics, fd_constraint_jacobian) {
-  aswModel m;
-  fixture_paperKinematics(&m);
-  unsigned long long rng = 0x5eed0003u;
-  const double h = 1e-6;
   FdStat st;
-  fdInit(&st);
-  for (int trial = 0; trial < NFD; trial++) {
-    aswPose p;
-    aswBodies b;
-    aswGrip g;
-    fixture_randomPose(&p, &rng);
-    asw_bodiesFromPose(&m, &p, &b);
-    gripAtBodies(&m, &b, &g, &rng);
-    // Move the bodies off the constraint manifold too (Phi_q must hold everywhere).
-    for (int j = 0; j < ASW_NQ; j++)
-      perturbBodies(&b, j, 0.05 * (fixture_rand(&rng) - 0.5));
-    double phi[ASW_NEQ], phiq[ASW_NEQ * ASW_NQ], fd[ASW_NEQ * ASW_NQ];
-    asw_constraints(&m, &b, &g, phi, phiq);
-    for (int j = 0; j < ASW_NQ; j++) {
-      aswBodies bp = b, bm = b;
-      double fp[ASW_NEQ], fm[ASW_NEQ];
-      perturbBodies(&bp, j, h);
-      perturbBodies(&bm, j, -h);
-      asw_constraints(&m, &bp, &g, fp, NULL);
-      asw_constraints(&m, &bm, &g, fm, NULL);
-      for (int i = 0; i < ASW_NEQ; i++)
-        fd[i * ASW_NQ + j] = (fp[i] - fm[i]) / (2 * h);
-    }
-    fdCompare(&st, phiq, fd, ASW_NEQ * ASW_NQ);
-    // Row by row too, so that a sign error in one small row is not hidden by the others.
-    for (int i = 0; i < ASW_NEQ; i++)
-      fdCompare(&st, phiq + i * ASW_NQ, fd + i * ASW_NQ, ASW_NQ);
-  }
+  fdTrials(0x5eed0003u, DRAW_OFF | DRAW_GRIP, constraintJacobianTrial, &st, 1, NULL);
   fdAssert(&st, "Phi_q (asw_constraints, 22 x 24, whole and per row)", 1e-3);
 }
 
-Test(kinematics, fd_angle_gradient) {
-  aswModel m;
-  fixture_paperKinematics(&m);
-  unsigned long long rng = 0x5eed0004u;
+static void angleGradientTrial(const aswModel* m, const Sample* x, unsigned long long* rng,
+                               FdStat* st, void* ctx) {
+  (void)rng, (void)ctx;
   const double h = 1e-6;
-  FdStat st;
-  fdInit(&st);
-  for (int trial = 0; trial < NFD; trial++) {
-    aswPose p;
-    aswBodies b;
-    fixture_randomPose(&p, &rng);
-    asw_bodiesFromPose(&m, &p, &b);
-    for (int j = 0; j < ASW_NQ; j++)
-      perturbBodies(&b, j, 0.05 * (fixture_rand(&rng) - 0.5));
-    double alpha[ASW_NANGLE], da[ASW_NANGLE * ASW_NQ], fd[ASW_NANGLE * ASW_NQ];
-    asw_angles(&m, &b, alpha, da);
-    for (int j = 0; j < ASW_NQ; j++) {
-      aswBodies bp = b, bm = b;
-      double ap[ASW_NANGLE], am[ASW_NANGLE];
-      perturbBodies(&bp, j, h);
-      perturbBodies(&bm, j, -h);
-      asw_angles(&m, &bp, ap, NULL);
-      asw_angles(&m, &bm, am, NULL);
-      for (int i = 0; i < ASW_NANGLE; i++)
-        fd[i * ASW_NQ + j] = angleDiff(ap[i], am[i]) / (2 * h);
-    }
-    for (int i = 0; i < ASW_NANGLE; i++)
-      fdCompare(&st, da + i * ASW_NQ, fd + i * ASW_NQ, ASW_NQ);
-    // The angles do not depend on positions.
-    for (int i = 0; i < ASW_NANGLE; i++) {
-      for (int k = 0; k < ASW_NBODY; k++) {
-        for (int c = 0; c < 3; c++)
-          cr_assert_eq(da[i * ASW_NQ + 6 * k + c], 0.0);
-      }
+  double alpha[ASW_NANGLE], da[ASW_NANGLE * ASW_NQ], fd[ASW_NANGLE * ASW_NQ];
+  asw_angles(m, &x->b, alpha, da);
+  fdBodies(fd, anglesOf, ASW_NANGLE, 1, m, &x->b, NULL, h);
+  for (int i = 0; i < ASW_NANGLE; i++)
+    fdCompare(st, da + i * ASW_NQ, fd + i * ASW_NQ, ASW_NQ);
+  // The angles do not depend on positions.
+  for (int i = 0; i < ASW_NANGLE; i++) {
+    for (int k = 0; k < ASW_NBODY; k++) {
+      for (int c = 0; c < 3; c++)
+        cr_assert_eq(da[i * ASW_NQ + 6 * k + c], 0.0);
     }
   }
+}
+
+Test(kinematics, fd_angle_gradient) {
+  FdStat st;
+  fdTrials(0x5eed0004u, DRAW_OFF, angleGradientTrial, &st, 1, NULL);
   fdAssert(&st, "d alpha / d q (asw_angles, 9 x 24, per row)", 1e-3);
 }
 
-Test(kinematics, fd_ergonomic_gradient) {
-  aswModel m;
-  fixture_paperKinematics(&m);
-  unsigned long long rng = 0x5eed0005u;
-  FdStat sa, sq;
-  fdInit(&sa);
-  fdInit(&sq);
-  for (int trial = 0; trial < NFD; trial++) {
-    // dH/dalpha at random angles inside and outside the limits.
-    double alpha[ASW_NANGLE], dH[ASW_NANGLE], fd[ASW_NANGLE];
-    for (int i = 0; i < ASW_NANGLE; i++) {
-      double lo = m.alpha_min[i], hi = m.alpha_max[i];
-      alpha[i] = lo + (hi - lo) * (1.4 * fixture_rand(&rng) - 0.2);
-    }
-    asw_ergonomic(&m, alpha, dH);
-    for (int i = 0; i < ASW_NANGLE; i++) {
-      // Five-point central difference: exact for the quartic of Eq. 1 up to rounding.
-      const double h = 1e-3;
-      double H[4];
-      for (int s = 0; s < 4; s++) {
-        double a[ASW_NANGLE];
-        memcpy(a, alpha, sizeof(a));
-        a[i] += (s < 2 ? s - 2 : s - 1) * h;  // -2h, -h, +h, +2h
-        H[s] = asw_ergonomic(&m, a, NULL);
-      }
-      fd[i] = (H[0] - 8 * H[1] + 8 * H[2] - H[3]) / (12 * h);
-    }
-    fdCompare(&sa, dH, fd, ASW_NANGLE);
-
-    // dH/dq = dH/dalpha dalpha/dq against differences of H(q).
-    aswPose p;
-    aswBodies b;
-    fixture_randomPose(&p, &rng);
-    asw_bodiesFromPose(&m, &p, &b);
-    double da[ASW_NANGLE * ASW_NQ], g[ASW_NQ], fq[ASW_NQ];
-    asw_angles(&m, &b, alpha, da);
-    asw_ergonomic(&m, alpha, dH);
-    for (int j = 0; j < ASW_NQ; j++) {
-      g[j] = 0;
-      for (int i = 0; i < ASW_NANGLE; i++)
-        g[j] += dH[i] * da[i * ASW_NQ + j];
-      const double h = 1e-6;
-      aswBodies bp = b, bm = b;
-      double ap[ASW_NANGLE], am[ASW_NANGLE];
-      perturbBodies(&bp, j, h);
-      perturbBodies(&bm, j, -h);
-      asw_angles(&m, &bp, ap, NULL);
-      asw_angles(&m, &bm, am, NULL);
-      fq[j] = (asw_ergonomic(&m, ap, NULL) - asw_ergonomic(&m, am, NULL)) / (2 * h);
-    }
-    fdCompare(&sq, g, fq, ASW_NQ);
+static void ergonomicGradientTrial(const aswModel* m, const Sample* x, unsigned long long* rng,
+                                   FdStat* st, void* ctx) {
+  (void)x, (void)ctx;
+  // dH/dalpha at random angles inside and outside the limits.
+  double alpha[ASW_NANGLE], dH[ASW_NANGLE], fd[ASW_NANGLE];
+  for (int i = 0; i < ASW_NANGLE; i++) {
+    double lo = m->alpha_min[i], hi = m->alpha_max[i];
+    alpha[i] = lo + (hi - lo) * (1.4 * fixture_rand(rng) - 0.2);
   }
-  fdAssert(&sa, "dH/dalpha (asw_ergonomic, 9)", 1e-2);
-  fdAssert(&sq, "dH/dq = dH/dalpha dalpha/dq (24)", 1e-2);
+  asw_ergonomic(m, alpha, dH);
+  for (int i = 0; i < ASW_NANGLE; i++) {
+    // Five-point central difference: exact for the quartic of Eq. 1 up to rounding.
+    const double h = 1e-3;
+    double H[4];
+    for (int s = 0; s < 4; s++) {
+      double a[ASW_NANGLE];
+      memcpy(a, alpha, sizeof(a));
+      a[i] += stencil(s) * h;
+      H[s] = asw_ergonomic(m, a, NULL);
+    }
+    fd[i] = fivePoint(H, h);
+  }
+  fdCompare(&st[0], dH, fd, ASW_NANGLE);
+
+  // dH/dq = dH/dalpha dalpha/dq against differences of H(q).
+  const Sample y = randomSample(m, rng, DRAW_POSE);
+  double da[ASW_NANGLE * ASW_NQ], g[ASW_NQ], fq[ASW_NQ];
+  asw_angles(m, &y.b, alpha, da);
+  asw_ergonomic(m, alpha, dH);
+  for (int j = 0; j < ASW_NQ; j++) {
+    g[j] = 0;
+    for (int i = 0; i < ASW_NANGLE; i++)
+      g[j] += dH[i] * da[i * ASW_NQ + j];
+  }
+  fdBodies(fq, ergonomicOf, 1, 0, m, &y.b, NULL, 1e-6);
+  fdCompare(&st[1], g, fq, ASW_NQ);
+}
+
+Test(kinematics, fd_ergonomic_gradient) {
+  FdStat st[2];
+  fdTrials(0x5eed0005u, DRAW_NONE, ergonomicGradientTrial, st, 2, NULL);
+  fdAssert(&st[0], "dH/dalpha (asw_ergonomic, 9)", 1e-2);
+  fdAssert(&st[1], "dH/dq = dH/dalpha dalpha/dq (24)", 1e-2);
 }
 
 // Pose with joint coordinate j moved by h (aswk_step: shoulder as a global rotation vector).
@@ -455,133 +497,123 @@ static void stepPose(aswPose* p, int j, double h) {
   aswk_step(p, dx);
 }
 
-Test(kinematics, fd_joint_coordinates) {
-  aswModel m;
-  fixture_paperKinematics(&m);
-  unsigned long long rng = 0x5eed0006u;
+static void jointCoordinatesTrial(const aswModel* m, const Sample* x, unsigned long long* rng,
+                                  FdStat* st, void* ctx) {
+  (void)ctx;
   const double h = 1e-6;
-  FdStat sa, sg, sj;
-  fdInit(&sa);
-  fdInit(&sg);
-  fdInit(&sj);
-  for (int trial = 0; trial < NFD; trial++) {
-    aswPose p;
-    aswKin k;
-    fixture_randomPose(&p, &rng);
-    aswk_forward(&m, &p, &k);
-    // A grip target near (not at) the pose.
-    aswGrip g;
-    gripAtBodies(&m, &k.b, &g, &rng);
-    for (int c = 0; c < 3; c++)
-      g.point[c] += 0.05 * (fixture_rand(&rng) - 0.5);
-    double alpha[ASW_NANGLE], da[ASW_NANGLE * ASW_NDOF], fda[ASW_NANGLE * ASW_NDOF];
-    double gr[ASW_NGRIP], G[ASW_NGRIP * ASW_NDOF], fdg[ASW_NGRIP * ASW_NDOF];
-    double J[ASW_NQ * ASW_NDOF], fdj[ASW_NQ * ASW_NDOF];
-    aswk_angles(&m, &k, alpha, da);
-    aswk_grip(&k, &g, gr, G);
-    aswk_jacobian(&k, J);
-    for (int j = 0; j < ASW_NDOF; j++) {
-      aswPose pp = p, pm = p;
-      aswKin kp, km;
-      stepPose(&pp, j, h);
-      stepPose(&pm, j, -h);
-      aswk_forward(&m, &pp, &kp);
-      aswk_forward(&m, &pm, &km);
-      double ap[ASW_NANGLE], am[ASW_NANGLE], gp[ASW_NGRIP], gm[ASW_NGRIP];
-      aswk_angles(&m, &kp, ap, NULL);
-      aswk_angles(&m, &km, am, NULL);
-      aswk_grip(&kp, &g, gp, NULL);
-      aswk_grip(&km, &g, gm, NULL);
-      for (int i = 0; i < ASW_NANGLE; i++)
-        fda[i * ASW_NDOF + j] = angleDiff(ap[i], am[i]) / (2 * h);
-      for (int i = 0; i < ASW_NGRIP; i++)
-        fdg[i * ASW_NDOF + j] = (gp[i] - gm[i]) / (2 * h);
-      for (int body = 0; body < ASW_NBODY; body++) {
-        double Rt[9], Rrel[9], w[3];
-        for (int c = 0; c < 3; c++) {
-          fdj[(6 * body + c) * ASW_NDOF + j] = (kp.b.pos[body][c] - km.b.pos[body][c]) / (2 * h);
-        }
-        transpose(Rt, km.b.R[body], 3, 3);
-        ref_mulMat3(Rrel, kp.b.R[body], Rt);
-        ref_logRot(w, Rrel);
-        for (int c = 0; c < 3; c++)
-          fdj[(6 * body + 3 + c) * ASW_NDOF + j] = w[c] / (2 * h);
-      }
-    }
+  // A grip target near (not at) the pose.
+  aswGrip g = x->g;
+  for (int c = 0; c < 3; c++)
+    g.point[c] += 0.05 * (fixture_rand(rng) - 0.5);
+  double alpha[ASW_NANGLE], da[ASW_NANGLE * ASW_NDOF], fda[ASW_NANGLE * ASW_NDOF];
+  double gr[ASW_NGRIP], G[ASW_NGRIP * ASW_NDOF], fdg[ASW_NGRIP * ASW_NDOF];
+  double J[ASW_NQ * ASW_NDOF], fdj[ASW_NQ * ASW_NDOF];
+  aswk_angles(m, &x->k, alpha, da);
+  aswk_grip(&x->k, &g, gr, G);
+  aswk_jacobian(&x->k, J);
+  for (int j = 0; j < ASW_NDOF; j++) {
+    aswPose pp = x->p, pm = x->p;
+    aswKin kp, km;
+    stepPose(&pp, j, h);
+    stepPose(&pm, j, -h);
+    aswk_forward(m, &pp, &kp);
+    aswk_forward(m, &pm, &km);
+    double ap[ASW_NANGLE], am[ASW_NANGLE], gp[ASW_NGRIP], gm[ASW_NGRIP];
+    aswk_angles(m, &kp, ap, NULL);
+    aswk_angles(m, &km, am, NULL);
+    aswk_grip(&kp, &g, gp, NULL);
+    aswk_grip(&km, &g, gm, NULL);
     for (int i = 0; i < ASW_NANGLE; i++)
-      fdCompare(&sa, da + i * ASW_NDOF, fda + i * ASW_NDOF, ASW_NDOF);
+      fda[i * ASW_NDOF + j] = angleDiff(ap[i], am[i]) / (2 * h);
     for (int i = 0; i < ASW_NGRIP; i++)
-      fdCompare(&sg, G + i * ASW_NDOF, fdg + i * ASW_NDOF, ASW_NDOF);
+      fdg[i * ASW_NDOF + j] = (gp[i] - gm[i]) / (2 * h);
     for (int body = 0; body < ASW_NBODY; body++) {
-      fdCompare(&sj, J + 6 * body * ASW_NDOF, fdj + 6 * body * ASW_NDOF, 6 * ASW_NDOF);
-    }
-    // Joint- and body-coordinate angle derivatives agree through the body twists:
-    // dalpha/dx = dalpha/dq J.
-    double db[ASW_NANGLE * ASW_NQ], a2[ASW_NANGLE];
-    asw_angles(&m, &k.b, a2, db);
-    for (int i = 0; i < ASW_NANGLE; i++) {
-      for (int j = 0; j < ASW_NDOF; j++) {
-        double s = 0;
-        for (int q = 0; q < ASW_NQ; q++)
-          s += db[i * ASW_NQ + q] * J[q * ASW_NDOF + j];
-        cr_assert(fabs(s - da[i * ASW_NDOF + j]) < 1e-12, "alpha%d/x%d: %.17g vs %.17g", i + 1, j,
-                  s, da[i * ASW_NDOF + j]);
+      double Rt[9], Rrel[9], w[3];
+      for (int c = 0; c < 3; c++) {
+        fdj[(6 * body + c) * ASW_NDOF + j] = (kp.b.pos[body][c] - km.b.pos[body][c]) / (2 * h);
       }
-      cr_assert_eq(a2[i], alpha[i]);
+      transpose(Rt, km.b.R[body], 3, 3);
+      ref_mulMat3(Rrel, kp.b.R[body], Rt);
+      ref_logRot(w, Rrel);
+      for (int c = 0; c < 3; c++)
+        fdj[(6 * body + 3 + c) * ASW_NDOF + j] = w[c] / (2 * h);
     }
   }
-  fdAssert(&sa, "d alpha / d x (aswk_angles, 9 x 7, per row)", 1e-3);
-  fdAssert(&sg, "G (aswk_grip, 5 x 7, per row)", 1e-3);
-  fdAssert(&sj, "body twists (aswk_jacobian, 24 x 7, per body)", 1e-2);
+  for (int i = 0; i < ASW_NANGLE; i++)
+    fdCompare(&st[0], da + i * ASW_NDOF, fda + i * ASW_NDOF, ASW_NDOF);
+  for (int i = 0; i < ASW_NGRIP; i++)
+    fdCompare(&st[1], G + i * ASW_NDOF, fdg + i * ASW_NDOF, ASW_NDOF);
+  for (int body = 0; body < ASW_NBODY; body++) {
+    fdCompare(&st[2], J + 6 * body * ASW_NDOF, fdj + 6 * body * ASW_NDOF, 6 * ASW_NDOF);
+  }
+  // Joint- and body-coordinate angle derivatives agree through the body twists:
+  // dalpha/dx = dalpha/dq J.
+  double db[ASW_NANGLE * ASW_NQ], a2[ASW_NANGLE];
+  asw_angles(m, &x->k.b, a2, db);
+  for (int i = 0; i < ASW_NANGLE; i++) {
+    for (int j = 0; j < ASW_NDOF; j++) {
+      double s = 0;
+      for (int q = 0; q < ASW_NQ; q++)
+        s += db[i * ASW_NQ + q] * J[q * ASW_NDOF + j];
+      cr_assert(fabs(s - da[i * ASW_NDOF + j]) < 1e-12, "alpha%d/x%d: %.17g vs %.17g", i + 1, j,
+                s, da[i * ASW_NDOF + j]);
+    }
+    cr_assert_eq(a2[i], alpha[i]);
+  }
+}
+
+Test(kinematics, fd_joint_coordinates) {
+  FdStat st[3];
+  fdTrials(0x5eed0006u, DRAW_GRIP, jointCoordinatesTrial, st, 3, NULL);
+  fdAssert(&st[0], "d alpha / d x (aswk_angles, 9 x 7, per row)", 1e-3);
+  fdAssert(&st[1], "G (aswk_grip, 5 x 7, per row)", 1e-3);
+  fdAssert(&st[2], "body twists (aswk_jacobian, 24 x 7, per body)", 1e-2);
 }
 
 // The posture solver's one-pass gradient dH/dx (aswk_ergonomicGrad) against the contraction of
 // the 9 x 7 angle derivatives with dH/dalpha, and against central differences of H(x).
-Test(kinematics, fused_ergonomic_gradient) {
-  aswModel m;
-  fixture_paperKinematics(&m);
-  unsigned long long rng = 0x5eed0016u;
+static void fusedGradientTrial(const aswModel* m, const Sample* x, unsigned long long* rng,
+                               FdStat* st, void* ctx) {
+  double* worst = ctx;
   const double h = 1e-4;
-  FdStat sf;
-  fdInit(&sf);
-  double worst = 0;
-  for (int trial = 0; trial < NFD; trial++) {
-    aswPose p;
-    aswKin k;
-    fixture_randomPose(&p, &rng);
-    aswk_forward(&m, &p, &k);
-    double alpha[ASW_NANGLE], a2[ASW_NANGLE], da[ASW_NANGLE * ASW_NDOF], dH[ASW_NANGLE];
-    double grad[ASW_NDOF], ref[ASW_NDOF], fd[ASW_NDOF];
-    double H = aswk_ergonomicGrad(&m, &k, alpha, grad, NULL);
-    aswk_angles(&m, &k, a2, da);
-    double H2 = asw_ergonomic(&m, a2, dH);
-    cr_assert_eq(H, H2, "H %.17g vs %.17g", H, H2);
-    double gmax = 0;
-    for (int j = 0; j < ASW_NDOF; j++) {
-      ref[j] = 0;
-      for (int i = 0; i < ASW_NANGLE; i++)
-        ref[j] += dH[i] * da[i * ASW_NDOF + j];
-      gmax = fmax(gmax, fabs(ref[j]));
-      // Five-point stencil (fourth order): rounding of H stays far below the tolerance.
-      double Hs[4];
-      for (int q = 0; q < 4; q++) {
-        aswPose pq = p;
-        aswKin kq;
-        double aq[ASW_NANGLE];
-        stepPose(&pq, j, (q < 2 ? q - 2 : q - 1) * h);  // -2h, -h, +h, +2h
-        aswk_forward(&m, &pq, &kq);
-        aswk_angles(&m, &kq, aq, NULL);
-        Hs[q] = asw_ergonomic(&m, aq, NULL);
-      }
-      fd[j] = (Hs[0] - 8 * Hs[1] + 8 * Hs[2] - Hs[3]) / (12 * h);
+  (void)rng;
+  double alpha[ASW_NANGLE], a2[ASW_NANGLE], da[ASW_NANGLE * ASW_NDOF], dH[ASW_NANGLE];
+  double grad[ASW_NDOF], ref[ASW_NDOF], fd[ASW_NDOF];
+  double H = aswk_ergonomicGrad(m, &x->k, alpha, grad, NULL);
+  aswk_angles(m, &x->k, a2, da);
+  double H2 = asw_ergonomic(m, a2, dH);
+  cr_assert_eq(H, H2, "H %.17g vs %.17g", H, H2);
+  double gmax = 0;
+  for (int j = 0; j < ASW_NDOF; j++) {
+    ref[j] = 0;
+    for (int i = 0; i < ASW_NANGLE; i++)
+      ref[j] += dH[i] * da[i * ASW_NDOF + j];
+    gmax = fmax(gmax, fabs(ref[j]));
+    // Five-point stencil (fourth order): rounding of H stays far below the tolerance.
+    double Hs[4];
+    for (int q = 0; q < 4; q++) {
+      aswPose pq = x->p;
+      aswKin kq;
+      double aq[ASW_NANGLE];
+      stepPose(&pq, j, stencil(q) * h);
+      aswk_forward(m, &pq, &kq);
+      aswk_angles(m, &kq, aq, NULL);
+      Hs[q] = asw_ergonomic(m, aq, NULL);
     }
-    for (int j = 0; j < ASW_NDOF; j++)
-      worst = fmax(worst, fabs(grad[j] - ref[j]) / fmax(gmax, 1e-300));
-    fdCompare(&sf, grad, fd, ASW_NDOF);
+    fd[j] = fivePoint(Hs, h);
   }
+  for (int j = 0; j < ASW_NDOF; j++)
+    *worst = fmax(*worst, fabs(grad[j] - ref[j]) / fmax(gmax, 1e-300));
+  fdCompare(st, grad, fd, ASW_NDOF);
+}
+
+Test(kinematics, fused_ergonomic_gradient) {
+  FdStat st;
+  double worst = 0;
+  fdTrials(0x5eed0016u, DRAW_POSE, fusedGradientTrial, &st, 1, &worst);
   cr_log_info("fused dH/dx against the contracted 9 x 7 derivatives: max rel. diff %.2e", worst);
   cr_assert(worst < 1e-13, "fused gradient differs from the contraction by %.3g", worst);
-  fdAssert(&sf, "dH/dx (aswk_ergonomicGrad, 7)", 1e-3);
+  fdAssert(&st, "dH/dx (aswk_ergonomicGrad, 7)", 1e-3);
 }
 
 // F = dH/dx + G^T lam at a pose (the gradient of the Lagrangian the posture solver zeroes).
@@ -601,52 +633,48 @@ static void lagrangianGrad(const aswModel* m, const aswPose* p, const aswGrip* g
 // The closed-form rates K z of the Lagrangian's gradient (aswk_lagrangianRate) against
 // fourth-order central differences of F(x (+) h z), for random poses, multipliers, grip targets
 // and directions (the 7 unit ones and a random one).
-Test(kinematics, lagrangian_rate_against_differences) {
-  aswModel m;
-  fixture_paperKinematics(&m);
-  unsigned long long rng = 0x5eed0017u;
+static void lagrangianRateTrial(const aswModel* m, const Sample* x, unsigned long long* rng,
+                                FdStat* st, void* ctx) {
+  (void)ctx;
   const double h = 1e-4;
-  FdStat sk;
-  fdInit(&sk);
-  for (int trial = 0; trial < NFD; trial++) {
-    aswPose p;
-    aswKin k;
-    fixture_randomPose(&p, &rng);
-    aswk_forward(&m, &p, &k);
-    aswGrip g;
-    gripAtBodies(&m, &k.b, &g, &rng);
-    double lam[ASW_NGRIP], z[ASW_NDOF + 1][ASW_NDOF], Kz[ASW_NDOF + 1][ASW_NDOF];
-    for (int i = 0; i < ASW_NGRIP; i++)
-      lam[i] = 4 * (fixture_rand(&rng) - 0.5);
-    memset(z, 0, sizeof(z));
-    for (int j = 0; j < ASW_NDOF; j++) {
-      z[j][j] = 1;
-      z[ASW_NDOF][j] = 2 * (fixture_rand(&rng) - 0.5);
-    }
-    aswk_lagrangianRate(&m, &k, &g, lam, NULL, NULL, (const double(*)[ASW_NDOF])z, ASW_NDOF + 1,
-                        Kz);
-    // With the angles and gradients handed over from aswk_ergonomicGrad: the same rates.
-    double Kz2[ASW_NDOF + 1][ASW_NDOF], al[ASW_NANGLE], gr[ASW_NDOF], wv[ASW_NANGLE][3];
-    aswk_ergonomicGrad(&m, &k, al, gr, wv);
-    aswk_lagrangianRate(&m, &k, &g, lam, al, (const double(*)[3])wv,
-                        (const double(*)[ASW_NDOF])z, ASW_NDOF + 1, Kz2);
-    cr_assert(memcmp(Kz, Kz2, sizeof(Kz)) == 0, "rates differ with precomputed angles");
-    for (int q = 0; q <= ASW_NDOF; q++) {
-      double Fs[4][ASW_NDOF], fd[ASW_NDOF];
-      for (int t = 0; t < 4; t++) {
-        aswPose pt = p;
-        double dx[ASW_NDOF];
-        for (int j = 0; j < ASW_NDOF; j++)
-          dx[j] = (t < 2 ? t - 2 : t - 1) * h * z[q][j];
-        aswk_step(&pt, dx);
-        lagrangianGrad(&m, &pt, &g, lam, Fs[t]);
-      }
-      for (int j = 0; j < ASW_NDOF; j++)
-        fd[j] = (Fs[0][j] - 8 * Fs[1][j] + 8 * Fs[2][j] - Fs[3][j]) / (12 * h);
-      fdCompare(&sk, Kz[q], fd, ASW_NDOF);
-    }
+  double lam[ASW_NGRIP], z[ASW_NDOF + 1][ASW_NDOF], Kz[ASW_NDOF + 1][ASW_NDOF];
+  for (int i = 0; i < ASW_NGRIP; i++)
+    lam[i] = 4 * (fixture_rand(rng) - 0.5);
+  memset(z, 0, sizeof(z));
+  for (int j = 0; j < ASW_NDOF; j++) {
+    z[j][j] = 1;
+    z[ASW_NDOF][j] = 2 * (fixture_rand(rng) - 0.5);
   }
-  fdAssert(&sk, "K z (aswk_lagrangianRate, 8 directions)", 1e-3);
+  aswk_lagrangianRate(m, &x->k, &x->g, lam, NULL, NULL, (const double(*)[ASW_NDOF])z, ASW_NDOF + 1,
+                      Kz);
+  // With the angles and gradients handed over from aswk_ergonomicGrad: the same rates.
+  double Kz2[ASW_NDOF + 1][ASW_NDOF], al[ASW_NANGLE], gr[ASW_NDOF], wv[ASW_NANGLE][3];
+  aswk_ergonomicGrad(m, &x->k, al, gr, wv);
+  aswk_lagrangianRate(m, &x->k, &x->g, lam, al, (const double(*)[3])wv,
+                      (const double(*)[ASW_NDOF])z, ASW_NDOF + 1, Kz2);
+  cr_assert(memcmp(Kz, Kz2, sizeof(Kz)) == 0, "rates differ with precomputed angles");
+  for (int q = 0; q <= ASW_NDOF; q++) {
+    double Fs[4][ASW_NDOF], fd[ASW_NDOF];
+    for (int t = 0; t < 4; t++) {
+      aswPose pt = x->p;
+      double dx[ASW_NDOF];
+      for (int j = 0; j < ASW_NDOF; j++)
+        dx[j] = stencil(t) * h * z[q][j];
+      aswk_step(&pt, dx);
+      lagrangianGrad(m, &pt, &x->g, lam, Fs[t]);
+    }
+    for (int j = 0; j < ASW_NDOF; j++) {
+      const double f[4] = {Fs[0][j], Fs[1][j], Fs[2][j], Fs[3][j]};
+      fd[j] = fivePoint(f, h);
+    }
+    fdCompare(st, Kz[q], fd, ASW_NDOF);
+  }
+}
+
+Test(kinematics, lagrangian_rate_against_differences) {
+  FdStat st;
+  fdTrials(0x5eed0017u, DRAW_GRIP, lagrangianRateTrial, &st, 1, NULL);
+  fdAssert(&st, "K z (aswk_lagrangianRate, 8 directions)", 1e-3);
 }
 
 // aswk_bodyRates (angular and CoM velocities from the joint screws) against the body twists
@@ -657,14 +685,11 @@ Test(kinematics, body_rates_equal_jacobian_times_rates) {
   unsigned long long rng = 0x5eed0019u;
   double worst = 0;
   for (int t = 0; t < 200; t++) {
-    aswPose p;
-    aswKin k;
-    fixture_randomPose(&p, &rng);
-    aswk_forward(&m, &p, &k);
+    const Sample x = randomSample(&m, &rng, DRAW_POSE);
     double z[ASW_NDOF], J[ASW_NQ * ASW_NDOF], om[ASW_NBODY][3], v[ASW_NBODY][3];
     for (int j = 0; j < ASW_NDOF; j++) z[j] = 2 * fixture_rand(&rng) - 1;
-    aswk_jacobian(&k, J);
-    aswk_bodyRates(&k, z, om, v);
+    aswk_jacobian(&x.k, J);
+    aswk_bodyRates(&x.k, z, om, v);
     for (int b = 0; b < ASW_NBODY; b++) {
       for (int c = 0; c < 3; c++) {
         double jv = 0, jw = 0;
@@ -725,42 +750,7 @@ Test(kinematics, exp_rot_series_and_drift) {
 //------------------------------------------------------------------------------------------------
 // 3. Reference posture and sign conventions
 
-Test(kinematics, reference_pose) {
-  aswModel m;
-  fixture_paperKinematics(&m);
-  aswPose p;
-  aswBodies b;
-  asw_referencePose(&p);
-  asw_bodiesFromPose(&m, &p, &b);
-  double alpha[ASW_NANGLE];
-  asw_angles(&m, &b, alpha, NULL);
-  double mx = 0;
-  for (int i = 0; i < ASW_NANGLE; i++)
-    mx = fmax(mx, fabs(alpha[i]));
-  cr_log_info("reference posture: max |alpha| = %.3e", mx);
-  cr_assert(mx < 1e-14, "reference posture: max |alpha| = %.3e", mx);
-  // Table 3: every CoM on the vertical through O or through A/B, P at 0.590 m below O.
-  const double want[ASW_NBODY][3] = {
-      {0, 0, -0.140}, {0, 0.016, -0.358}, {0, -0.016, -0.439}, {0, -0.016, -0.571}};
-  for (int k = 0; k < ASW_NBODY; k++) {
-    for (int c = 0; c < 3; c++) {
-      cr_assert(fabs(b.pos[k][c] - want[k][c]) < 1e-15, "%s CoM[%d] = %.17g, want %.17g",
-                asw_bodyName(k), c, b.pos[k][c], want[k][c]);
-    }
-    // Every segment frame: x distal = -Z, y medial = +Y, z anterior = +X.
-    for (int i = 0; i < 9; i++)
-      cr_assert_eq(b.R[k][i], aswk_R0[i], "%s R[%d]", asw_bodyName(k), i);
-  }
-  double P[3];
-  bodyPoint(P, &b, ASW_HAND, m.pP_p);
-  const double wantP[3] = {0, -0.016, -0.590};
-  for (int c = 0; c < 3; c++) {
-    cr_assert(fabs(P[c] - wantP[c]) < 1e-15, "P[%d] = %.17g, want %.17g", c, P[c], wantP[c]);
-  }
-  const double HM = asw_ergonomic(&m, alpha, NULL);
-  cr_assert(HM > 1, "the reference posture is near the alpha4/alpha7 limits: H = %g", HM);
-}
-
+// The bodies of a pose, its angles, the grip point P and the wrist point D.
 typedef struct {
   double alpha[ASW_NANGLE];
   aswBodies b;
@@ -772,6 +762,39 @@ static void probe(const aswModel* m, const aswPose* p, Probe* r) {
   asw_angles(m, &r->b, r->alpha, NULL);
   bodyPoint(r->P, &r->b, ASW_HAND, m->pP_p);
   bodyPoint(r->D, &r->b, ASW_RADIUS, m->pD_r);
+}
+
+Test(kinematics, reference_pose) {
+  aswModel m;
+  fixture_paperKinematics(&m);
+  aswPose p;
+  Probe r;
+  asw_referencePose(&p);
+  probe(&m, &p, &r);
+  double mx = 0;
+  for (int i = 0; i < ASW_NANGLE; i++)
+    mx = fmax(mx, fabs(r.alpha[i]));
+  cr_log_info("reference posture: max |alpha| = %.3e", mx);
+  cr_assert(mx < 1e-14, "reference posture: max |alpha| = %.3e", mx);
+  // Table 3: every CoM on the vertical through O or through A/B, P at 0.590 m below O.
+  const double want[ASW_NBODY][3] = {
+      {0, 0, -0.140}, {0, 0.016, -0.358}, {0, -0.016, -0.439}, {0, -0.016, -0.571}};
+  for (int k = 0; k < ASW_NBODY; k++) {
+    for (int c = 0; c < 3; c++) {
+      cr_assert(fabs(r.b.pos[k][c] - want[k][c]) < 1e-15, "%s CoM[%d] = %.17g, want %.17g",
+                asw_bodyName(k), c, r.b.pos[k][c], want[k][c]);
+    }
+    // Every segment frame: x distal = -Z, y medial = +Y, z anterior = +X.
+    for (int i = 0; i < 9; i++)
+      cr_assert_eq(r.b.R[k][i], aswk_R0[i], "%s R[%d]", asw_bodyName(k), i);
+  }
+  const double wantP[3] = {0, -0.016, -0.590};
+  for (int c = 0; c < 3; c++) {
+    cr_assert(fabs(r.P[c] - wantP[c]) < 1e-15, "P[%d] = %.17g, want %.17g", c, r.P[c],
+              wantP[c]);
+  }
+  const double HM = asw_ergonomic(&m, r.alpha, NULL);
+  cr_assert(HM > 1, "the reference posture is near the alpha4/alpha7 limits: H = %g", HM);
 }
 
 // Rh = exp(angle e_axis) R0: only the shoulder moves.
