@@ -42,3 +42,9 @@ void bench_defaultTurn(benchTurn* t, double torque) {
   t->steer.torque = torque;
   asw_profileMinJerk(&t->profile, 0, M_PI, 8);
 }
+
+double bench_turnFrame(const benchTurn* t, int i, double* th, double* dth, double* ddth) {
+  const double time = i * 0.01;
+  asw_profileEval(&t->profile, time, th, dth, ddth);
+  return time;
+}

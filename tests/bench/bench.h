@@ -30,4 +30,7 @@ typedef struct {
 
 void bench_defaultTurn(benchTurn* t, double torque);
 
+// Frame i of the turn at 100 Hz: returns its time [s]; th, dth, ddth the wheel angle and rates.
+double bench_turnFrame(const benchTurn* t, int i, double* th, double* dth, double* ddth);
+
 #endif

@@ -193,8 +193,8 @@ void bench_geometry(void) {
   }
   int np = 0;
   for (int i = 0; i < NF; i++) {
-    double t = i * 0.01, th, dth, ddth;
-    asw_profileEval(&tn.profile, t, &th, &dth, &ddth);
+    double th, dth, ddth;
+    bench_turnFrame(&tn, i, &th, &dth, &ddth);
     aswFrame f;
     double t0 = bench_now();
     asw_solveFrame(&m, d, &tn.opt, &tn.cockpit, th, dth, ddth, &f);

@@ -45,8 +45,7 @@ static void run(const char* model, double torque) {
   for (int r = 0; r < REPS; r++) {
     asw_resetData(d);
     for (int i = 0; i < NF; i++) {
-      double t = i * 0.01, th, dth, ddth;
-      asw_profileEval(&tn.profile, t, &th, &dth, &ddth);
+      double th, dth, ddth, t = bench_turnFrame(&tn, i, &th, &dth, &ddth);
       aswFrame f;
       double t0 = bench_now();
       asw_solveFrame(&m, d, &tn.opt, &tn.cockpit, th, dth, ddth, &f);

@@ -13,6 +13,7 @@
 
 #include "bench.h"
 #include "qp.h"
+#include "ref_lp.h"
 #include "ref_qp.h"
 #include "rng.h"
 
@@ -90,14 +91,7 @@ static double glpkDemand(const BenchProb* p) {
   }
   glp_set_col_bnds(lp, kN + 1, GLP_LO, 0, 0);
   glp_set_obj_coef(lp, kN + 1, 1);
-  glp_load_matrix(lp, ne, ia, ja, ar);
-  glp_smcp parm;
-  glp_init_smcp(&parm);
-  parm.msg_lev = GLP_MSG_OFF;
-  glp_simplex(lp, &parm);
-  double s = glp_get_obj_val(lp);
-  glp_delete_prob(lp);
-  return s;
+  return ref_glpkSimplex(lp, ne, ia, ja, ar);
 }
 
 // Our LP of the demand, in the form aswq_demand solves (max t s.t. W u - t b = 0, 0 <= u <= 1).

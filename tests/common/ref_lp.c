@@ -135,3 +135,13 @@ int ref_glpkLp(double* obj, double* x, const double* cost, const double* A, cons
   return out;
 }
 
+double ref_glpkSimplex(glp_prob* lp, int ne, const int* ia, const int* ja, const double* ar) {
+  glp_load_matrix(lp, ne, ia, ja, ar);
+  glp_smcp parm;
+  glp_init_smcp(&parm);
+  parm.msg_lev = GLP_MSG_OFF;
+  glp_simplex(lp, &parm);
+  double f = glp_get_obj_val(lp);
+  glp_delete_prob(lp);
+  return f;
+}

@@ -10,6 +10,7 @@
 #include "dynamics.h"
 #include "fixtures.h"
 #include "qp.h"
+#include "ref_lp.h"
 #include "ref_qp.h"
 #include "spatial.h"
 
@@ -113,13 +114,7 @@ static double glpkDemand(const double* W, const double* b, int n, int k) {
     for (int j = 0; j < n; j++) ne++, ia[ne] = r + 1, ja[ne] = j + 1, ar[ne] = W[r * n + j];
     ne++, ia[ne] = r + 1, ja[ne] = n + 1, ar[ne] = -b[r];
   }
-  glp_load_matrix(lp, ne, ia, ja, ar);
-  glp_smcp parm;
-  glp_init_smcp(&parm);
-  parm.msg_lev = GLP_MSG_OFF;
-  glp_simplex(lp, &parm);
-  double t = glp_get_obj_val(lp);
-  glp_delete_prob(lp);
+  double t = ref_glpkSimplex(lp, ne, ia, ja, ar);
   return t > 0 ? 1 / t : (double)INFINITY;
 }
 

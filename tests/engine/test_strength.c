@@ -26,20 +26,26 @@ static void randomAngles(double u[ASW_NANAT], unsigned long long* st) {
   for (int k = 0; k < ASW_NANAT; k++) u[k] = (lo[k] + (hi[k] - lo[k]) * fixture_rand(st)) * DEG;
 }
 
+// The poses at the anatomical angles u with angle k moved by +h and by -h.
+static void posesAround(aswPose* pp, aswPose* pm, const double u[ASW_NANAT], int k, double h) {
+  double up[ASW_NANAT], um[ASW_NANAT];
+  memcpy(up, u, sizeof(up));
+  memcpy(um, u, sizeof(um));
+  up[k] += h;
+  um[k] -= h;
+  asw_poseFromAnatomical(pp, NULL, up);
+  asw_poseFromAnatomical(pm, NULL, um);
+}
+
 // Moment arms about anatomical angle k by central differences of the lengths [m/rad]:
 // r = -dl/du, the pose rebuilt from u +- h. h = 1e-5 rad: the truncation error (h^2) is below
 // 1e-11 relative, and the lengths' rounding (about 1e-14 m through the kinematics' fast
 // trigonometry) costs 1e-9; h = 1e-6 and 1e-7 give 6e-7 and 8e-7 from rounding.
 static void armsFD(const aswModel* m, const double u[ASW_NANAT], int k, double r[ASW_MAXMUS]) {
   const double h = 1e-5;
-  double up[ASW_NANAT], um[ASW_NANAT], lp[ASW_MAXMUS], lm[ASW_MAXMUS];
-  memcpy(up, u, sizeof(up));
-  memcpy(um, u, sizeof(um));
-  up[k] += h;
-  um[k] -= h;
+  double lp[ASW_MAXMUS], lm[ASW_MAXMUS];
   aswPose pp, pm;
-  asw_poseFromAnatomical(&pp, NULL, up);
-  asw_poseFromAnatomical(&pm, NULL, um);
+  posesAround(&pp, &pm, u, k, h);
   asw_muscleGeometry(m, &pp, lp, NULL);
   asw_muscleGeometry(m, &pm, lm, NULL);
   for (int i = 0; i < m->nmus; i++) r[i] = -(lp[i] - lm[i]) / (2 * h);
@@ -73,14 +79,9 @@ Test(strength, anatomical_directions_match_central_differences) {
     asw_poseFromAnatomical(&p, dxdu, u);
     for (int k = 0; k < ASW_NANAT; k++) {
       const double h = 1e-6;
-      double up[ASW_NANAT], um[ASW_NANAT], dx[ASW_NDOF];
-      memcpy(up, u, sizeof(up));
-      memcpy(um, u, sizeof(um));
-      up[k] += h;
-      um[k] -= h;
+      double dx[ASW_NDOF];
       aswPose pp, pm;
-      asw_poseFromAnatomical(&pp, NULL, up);
-      asw_poseFromAnatomical(&pm, NULL, um);
+      posesAround(&pp, &pm, u, k, h);
       aswk_diff(dx, &pp, &pm);
       for (int j = 0; j < ASW_NDOF; j++) {
         const double e = fabs(dx[j] / (2 * h) - dxdu[k][j]);

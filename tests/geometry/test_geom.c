@@ -266,6 +266,21 @@ typedef struct {
   double n[3], o[3];
 } PlaneT;
 
+// The largest signed distance of x to the n planes (> 0: in front of one); *nearest the smallest
+// distance to any of them.
+static double planeSide(const PlaneT* pl, size_t n, const double x[3], double* nearest) {
+  double maxs = -HUGE_VAL, mins = HUGE_VAL;
+  for (size_t k = 0; k < n; k++) {
+    double d[3];
+    sub3(d, x, pl[k].o);
+    double s = dot3(pl[k].n, d);
+    maxs = fmax(maxs, s);
+    mins = fmin(mins, fabs(s));
+  }
+  *nearest = mins;
+  return maxs;
+}
+
 Test(geom, hull_inside_matches_halfspaces) {
   enum { N = 2000, NQ = 10000 };
 
@@ -311,14 +326,7 @@ Test(geom, hull_inside_matches_halfspaces) {
     double x[3];
     for (int k = 0; k < 3; k++)
       x[k] = c[k] + rngRange(&r, -0.5, 0.5);
-    double maxs = -HUGE_VAL, mins = HUGE_VAL;
-    for (size_t k = 0; k < nf; k++) {
-      double d[3];
-      sub3(d, x, pl[k].o);
-      double s = dot3(pl[k].n, d);
-      maxs = fmax(maxs, s);
-      mins = fmin(mins, fabs(s));
-    }
+    double mins, maxs = planeSide(pl, nf, x, &mins);
     if (mins < 1e-9) continue;  // too close to a plane for a double test
     int expect = maxs < 0;
     cr_assert_eq(aswg_envelopeInside(e, x), expect, "query %d", q);
@@ -379,14 +387,7 @@ Test(geom, hull_matches_bruteforce_triples) {
   int tested = 0;
   for (int q = 0; q < NQ; q++) {
     double x[3] = {rngRange(&r, -1.1, 1.1), rngRange(&r, -1.1, 1.1), rngRange(&r, -1.1, 1.1)};
-    double maxs = -HUGE_VAL, mins = HUGE_VAL;
-    for (size_t k = 0; k < np; k++) {
-      double d[3];
-      sub3(d, x, pl[k].o);
-      double s = dot3(pl[k].n, d);
-      maxs = fmax(maxs, s);
-      mins = fmin(mins, fabs(s));
-    }
+    double mins, maxs = planeSide(pl, np, x, &mins);
     if (mins < 1e-9) continue;
     cr_assert_eq(aswg_envelopeInside(e, x), maxs < 0, "query %d (%g %g %g)", q, x[0], x[1], x[2]);
     tested++;
@@ -821,15 +822,22 @@ Test(geom, parallel_queries_bitwise_identical) {
 
 static const double kLoMm[3] = {125, -250, 62.5}, kHiMm[3] = {500, 125, 250};
 
-static void writeBoxOff(const char* path) {
+// A text box file opened for writing, with its header and the 8 corners [mm] written, one a line
+// after `prefix`.
+static FILE* boxVertices(const char* path, const char* header, const char* prefix) {
   FILE* f = fopen(path, "w");
   cr_assert_not_null(f);
-  fprintf(f, "OFF\n# box in mm\n8 12 0\n");
+  fputs(header, f);
   for (int i = 0; i < 8; i++) {
     double p[3];
     boxCorner(p, i, kLoMm, kHiMm);
-    fprintf(f, "%.17g %.17g %.17g\n", p[0], p[1], p[2]);
+    fprintf(f, "%s%.17g %.17g %.17g\n", prefix, p[0], p[1], p[2]);
   }
+  return f;
+}
+
+static void writeBoxOff(const char* path) {
+  FILE* f = boxVertices(path, "OFF\n# box in mm\n8 12 0\n", "");
   int t[36];
   boxTriangles(t);
   for (int k = 0; k < 12; k++)
@@ -838,14 +846,7 @@ static void writeBoxOff(const char* path) {
 }
 
 static void writeBoxObj(const char* path) {  // quads, 1-based indices
-  FILE* f = fopen(path, "w");
-  cr_assert_not_null(f);
-  fprintf(f, "# box in mm\no box\n");
-  for (int i = 0; i < 8; i++) {
-    double p[3];
-    boxCorner(p, i, kLoMm, kHiMm);
-    fprintf(f, "v %.17g %.17g %.17g\n", p[0], p[1], p[2]);
-  }
+  FILE* f = boxVertices(path, "# box in mm\no box\n", "v ");
   for (int k = 0; k < 6; k++) {
     const int* q = kBoxQuads[k];
     fprintf(f, "f %d %d %d %d\n", q[0] + 1, q[1] + 1, q[2] + 1, q[3] + 1);
@@ -1001,61 +1002,58 @@ static void checkFailure(const char* call, aswStatus st, const void* out, const 
   } while (0)
 
 Test(geom, bad_mesh_files, .init = tmpSetup, .fini = tmpTeardown) {
+  static const char kGarbage[] = "this is not a mesh\n\x01\x02\x03 nor is this 1 2 3\n";
+  // Text files: the name, the contents, a part of the message (NULL: any message).
+  static const struct {
+    const char* file;
+    const char* text;
+    const char* msg;
+  } kBad[] = {
+      // Empty files.
+      {"empty.off", "", NULL},
+      {"empty.stl", "", "no triangle"},
+      // Garbage in each format.
+      {"g.off", kGarbage, NULL},
+      {"g.obj", kGarbage, NULL},
+      {"g.stl", kGarbage, NULL},
+      {"g.ply", kGarbage, NULL},
+      {"truncated.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n", NULL},
+      // NaN coordinates: text readers refuse "nan" (binary formats carry it to validation).
+      {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", NULL},
+      // Non-manifold: three triangles on the edge 0-1.
+      {"fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n",
+       "non-manifold edge between vertices 0 and 1"},
+      // The same with the fin edge between file vertices 3 and 4 (messages use file indices).
+      {"fin2.off", "OFF\n5 3 0\n0 0 1\n0 -1 0\n0 1 0\n0 0 0\n1 0 0\n3 3 4 2\n3 4 3 1\n3 3 4 0\n",
+       "non-manifold edge between vertices 3 and 4"},
+      // Degenerate face (collinear) and index out of range.
+      {"degenerate.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n3 0 1 3\n3 0 1 2\n",
+       "polygon 1 is degenerate"},
+      {"range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", NULL},
+      // Non-convex polygon (an L-shaped hexagon).
+      {"concave.obj", "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 1 2 3 4 5 6\n",
+       "not convex"},
+      // Unknown extension.
+      {"box.xyz", "0 0 0\n", "unknown mesh format"},
+  };
   aswgMesh* m;
   char p[128];
   // Missing file.
   tmpPath(p, sizeof(p), "missing.off");
   EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, "cannot open");
-  // Empty files.
-  tmpPath(p, sizeof(p), "empty.off");
-  writeText(p, "");
-  EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, NULL);
-  tmpPath(p, sizeof(p), "empty.stl");
-  writeText(p, "");
-  EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, "no triangle");
-  // Garbage in each format.
-  const char* garbage[4] = {"g.off", "g.obj", "g.stl", "g.ply"};
-  for (int i = 0; i < 4; i++) {
-    tmpPath(p, sizeof(p), garbage[i]);
-    writeText(p, "this is not a mesh\n\x01\x02\x03 nor is this 1 2 3\n");
-    EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, NULL);
+  for (size_t i = 0; i < sizeof(kBad) / sizeof(kBad[0]); i++) {
+    tmpPath(p, sizeof(p), kBad[i].file);
+    writeText(p, kBad[i].text);
+    EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, kBad[i].msg);
   }
-  tmpPath(p, sizeof(p), "truncated.off");
-  writeText(p, "OFF\n4 2 0\n0 0 0\n1 0 0\n");
-  EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, NULL);
-  // NaN coordinates: text readers refuse "nan"; binary formats carry it to validation.
-  tmpPath(p, sizeof(p), "nan.obj");
-  writeText(p, "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, NULL);
+  // NaN coordinates in the binary formats.
   tmpPath(p, sizeof(p), "nan.stl");
   writeBoxStlBinary(p, 5);
   EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, "facet 5");
   tmpPath(p, sizeof(p), "nan.ply");
   writeBoxPly(p, 1, 3);
   EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, "non-finite");
-  // Non-manifold: three triangles on the edge 0-1.
-  tmpPath(p, sizeof(p), "fin.off");
-  writeText(p, "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
-  EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, "non-manifold edge between vertices 0 and 1");
-  // The same with the fin edge between file vertices 3 and 4 (messages use file indices).
-  tmpPath(p, sizeof(p), "fin2.off");
-  writeText(p, "OFF\n5 3 0\n0 0 1\n0 -1 0\n0 1 0\n0 0 0\n1 0 0\n3 3 4 2\n3 4 3 1\n3 3 4 0\n");
-  EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, "non-manifold edge between vertices 3 and 4");
-  // Degenerate face (collinear) and index out of range.
-  tmpPath(p, sizeof(p), "degenerate.off");
-  writeText(p, "OFF\n4 2 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n3 0 1 3\n3 0 1 2\n");
-  EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, "polygon 1 is degenerate");
-  tmpPath(p, sizeof(p), "range.off");
-  writeText(p, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
-  EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, NULL);
-  // Non-convex polygon (an L-shaped hexagon).
-  tmpPath(p, sizeof(p), "concave.obj");
-  writeText(p, "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 1 2 3 4 5 6\n");
-  EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, "not convex");
-  // Unknown extension, bad scale, a directory.
-  tmpPath(p, sizeof(p), "box.xyz");
-  writeText(p, "0 0 0\n");
-  EXPECT_FAIL(aswg_meshLoad(&m, p, 1, &err_), m, p, "unknown mesh format");
+  // Bad scale, a directory.
   tmpPath(p, sizeof(p), "box.off");
   writeBoxOff(p);
   EXPECT_FAIL(aswg_meshLoad(&m, p, 0, &err_), m, p, "unit_scale");

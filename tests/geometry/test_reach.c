@@ -81,6 +81,14 @@ static aswgMesh* boxMesh(const double c[3], double h) {
   return m;
 }
 
+// The bodies at the reference posture with the elbow at `elbow` [rad].
+static void referenceBodies(aswBodies* b, const aswModel* m, double elbow) {
+  aswPose p;
+  asw_referencePose(&p);
+  p.elbow = elbow;
+  asw_bodiesFromPose(m, &p, b);
+}
+
 // Joint point s of body k in the arm frame.
 static void jointPoint(double out[3], const aswBodies* b, int k, const double s[3]) {
   const double* R = b->R[k];
@@ -100,6 +108,36 @@ static aswgClearance* defaultClearance(const aswCockpit* c, aswgMesh** fixed, as
   aswgClearance* cl = NULL;
   cr_assert_eq(aswg_clearanceCreate(&cl, parts, 2, &err), ASW_OK, "%s", err.msg);
   return cl;
+}
+
+// The default turn against the default cockpit: the paper model's postures frame by frame
+// (solveDefaultTurn), the clearance handle of the shipped mesh and the rim (defaultClearance),
+// the default arm shape.
+typedef struct {
+  aswModel m;
+  aswCockpit c;
+  aswBodies* b;
+  int nf;
+  aswgMesh *fixed, *rim;
+  aswgClearance* cl;
+  aswgArmShape s;
+} DefaultTurn;
+
+static void defaultTurn(DefaultTurn* t) {
+  loadPaper(&t->m);
+  asw_defaultCockpit(&t->c);
+  t->b = NULL;
+  t->nf = solveDefaultTurn(&t->b, &t->m, &t->c);
+  t->fixed = t->rim = NULL;
+  t->cl = defaultClearance(&t->c, &t->fixed, &t->rim);
+  aswg_armShapeDefault(&t->s, &t->m);
+}
+
+static void defaultTurnFree(DefaultTurn* t) {
+  aswg_clearanceFree(t->cl);
+  aswg_meshFree(t->fixed);
+  aswg_meshFree(t->rim);
+  free(t->b);
 }
 
 //------------------------------------------------------------------------------------------------
@@ -433,10 +471,8 @@ Test(reach, arm_shape_scales_with_stature) {
 Test(reach, capsule_axes_at_reference_posture) {
   aswModel m;
   loadPaper(&m);
-  aswPose p;
   aswBodies b;
-  asw_referencePose(&p);
-  asw_bodiesFromPose(&m, &p, &b);
+  referenceBodies(&b, &m, 0);
   aswgArmShape s;
   aswg_armShapeDefault(&s, &m);
   double a[4][3], e[4][3];
@@ -462,23 +498,16 @@ Test(reach, capsule_axes_at_reference_posture) {
 
 // The default turn against the default cockpit (shipped mesh + rim) clears every segment.
 Test(reach, default_turn_clears_default_cockpit, .timeout = 120) {
-  aswModel m;
-  loadPaper(&m);
-  aswCockpit c;
-  asw_defaultCockpit(&c);
-  aswBodies* b = NULL;
-  const int nf = solveDefaultTurn(&b, &m, &c);
-  aswgMesh *fixed = NULL, *rim = NULL;
-  aswgClearance* cl = defaultClearance(&c, &fixed, &rim);
-  cr_assert_eq(aswg_clearanceTriangleCount(cl, ASW_HAND), 24);  // two boxes, no rim
-  cr_assert_eq(aswg_clearanceTriangleCount(cl, ASW_HUMERUS), 24 + 2 * ASWG_RIM_NU * ASWG_RIM_NV);
-  aswgArmShape s;
-  aswg_armShapeDefault(&s, &m);
+  DefaultTurn T;
+  defaultTurn(&T);
+  cr_assert_eq(aswg_clearanceTriangleCount(T.cl, ASW_HAND), 24);  // two boxes, no rim
+  cr_assert_eq(aswg_clearanceTriangleCount(T.cl, ASW_HUMERUS),
+               24 + 2 * ASWG_RIM_NU * ASWG_RIM_NV);
   double mn[4] = {(double)INFINITY, (double)INFINITY, (double)INFINITY, (double)INFINITY};
-  for (int i = 0; i < nf; i++) {
+  for (int i = 0; i < T.nf; i++) {
     double d[4];
     int hit = -1;
-    cr_assert_eq(aswg_clearanceEval(d, &hit, cl, &m, &s, &b[i], ASW_RIGHT), ASW_OK);
+    cr_assert_eq(aswg_clearanceEval(d, &hit, T.cl, &T.m, &T.s, &T.b[i], ASW_RIGHT), ASW_OK);
     cr_assert_eq(hit, 0, "frame %d: interference (%.1f %.1f %.1f %.1f mm)", i, 1e3 * d[0],
                  1e3 * d[1], 1e3 * d[2], 1e3 * d[3]);
     for (int k = 0; k < 4; k++)
@@ -488,10 +517,7 @@ Test(reach, default_turn_clears_default_cockpit, .timeout = 120) {
     cr_assert(mn[k] > 0 && isfinite(mn[k]), "%s: min clearance %.2f mm", asw_bodyName(k),
               1e3 * mn[k]);
   }
-  aswg_clearanceFree(cl);
-  aswg_meshFree(fixed);
-  aswg_meshFree(rim);
-  free(b);
+  defaultTurnFree(&T);
 }
 
 // The shipped rim file is the torus aswg_rimMesh builds (same vertices to file precision).
@@ -522,10 +548,8 @@ Test(reach, rim_file_matches_rim_mesh) {
 Test(reach, box_through_elbow_interferes) {
   aswModel m;
   loadPaper(&m);
-  aswPose p;
   aswBodies b;
-  asw_referencePose(&p);
-  asw_bodiesFromPose(&m, &p, &b);
+  referenceBodies(&b, &m, 0);
   double A[3], B[3], mid[3];
   jointPoint(A, &b, ASW_HUMERUS, m.pA_h);
   jointPoint(B, &b, ASW_HUMERUS, m.pB_h);
@@ -590,11 +614,8 @@ Test(reach, box_through_elbow_interferes) {
 Test(reach, gripped_part_excludes_hand_and_wrist) {
   aswModel m;
   loadPaper(&m);
-  aswPose p;
   aswBodies b;
-  asw_referencePose(&p);
-  p.elbow = -80 * kDeg;
-  asw_bodiesFromPose(&m, &p, &b);
+  referenceBodies(&b, &m, -80 * kDeg);
   double D[3];
   jointPoint(D, &b, ASW_RADIUS, m.pD_r);
   aswgMesh* box = boxMesh(D, 0.005);
@@ -638,41 +659,32 @@ Test(reach, gripped_part_excludes_hand_and_wrist) {
 Test(reach, parallel_clearance_equals_serial, .timeout = 120) {
   enum { NT = 4 };
 
-  aswModel m;
-  loadPaper(&m);
-  aswCockpit c;
-  asw_defaultCockpit(&c);
-  aswBodies* b = NULL;
-  const int nf = solveDefaultTurn(&b, &m, &c);
-  aswgMesh *fixed = NULL, *rim = NULL;
-  aswgClearance* cl = defaultClearance(&c, &fixed, &rim);
-  aswgArmShape s;
-  aswg_armShapeDefault(&s, &m);
-  double* ser = malloc(sizeof(double) * 5 * (size_t)nf);
-  double* par = malloc(sizeof(double) * 5 * (size_t)nf);
-  for (int i = 0; i < nf; i++) {
+  DefaultTurn T;
+  defaultTurn(&T);
+  double* ser = malloc(sizeof(double) * 5 * (size_t)T.nf);
+  double* par = malloc(sizeof(double) * 5 * (size_t)T.nf);
+  for (int i = 0; i < T.nf; i++) {
     int hit;
-    cr_assert_eq(aswg_clearanceEval(ser + 5 * i, &hit, cl, &m, &s, &b[i], ASW_RIGHT), ASW_OK);
+    cr_assert_eq(aswg_clearanceEval(ser + 5 * i, &hit, T.cl, &T.m, &T.s, &T.b[i], ASW_RIGHT),
+                 ASW_OK);
     ser[5 * i + 4] = hit;
   }
   int team = 0, bad = 0;
 #pragma omp parallel for num_threads(NT) schedule(dynamic, 7) reduction(+ : bad)
-  for (int i = nf - 1; i >= 0; i--) {  // reverse order, interleaved across threads
-    if (i == nf - 1) {
+  for (int i = T.nf - 1; i >= 0; i--) {  // reverse order, interleaved across threads
+    if (i == T.nf - 1) {
 #pragma omp atomic write
       team = omp_get_num_threads();
     }
     int hit;
-    bad += aswg_clearanceEval(par + 5 * i, &hit, cl, &m, &s, &b[i], ASW_RIGHT) != ASW_OK;
+    bad +=
+        aswg_clearanceEval(par + 5 * i, &hit, T.cl, &T.m, &T.s, &T.b[i], ASW_RIGHT) != ASW_OK;
     par[5 * i + 4] = hit;
   }
   cr_assert_eq(team, NT);
   cr_assert_eq(bad, 0);
-  cr_assert_eq(memcmp(ser, par, sizeof(double) * 5 * (size_t)nf), 0, "parallel results differ");
+  cr_assert_eq(memcmp(ser, par, sizeof(double) * 5 * (size_t)T.nf), 0, "parallel results differ");
   free(ser);
   free(par);
-  aswg_clearanceFree(cl);
-  aswg_meshFree(fixed);
-  aswg_meshFree(rim);
-  free(b);
+  defaultTurnFree(&T);
 }
