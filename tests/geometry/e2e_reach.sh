@@ -7,23 +7,9 @@
 # in the mirrored cockpit; --skip-unreachable refuses a cockpit out of reach with exit 3.
 # Exit 0 pass, 77 skip, anything else fail. $ASW_BIN: the binary, $ASW_ROOT: the repo root.
 set -u
-BIN=${ASW_BIN:-build/armsweep}
-ROOT=${ASW_ROOT:-.}
-[ -x "$BIN" ] || { echo "e2e_reach: no binary $BIN"; exit 77; }
+. "${ASW_ROOT:-.}/tests/common/e2e.sh"
 MESH="$ROOT/geometry/cockpit-default.off"
 RIM="$ROOT/geometry/cockpit-default-rim.off"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-expect() {  # expect CODE PATTERN COMMAND ARGS...: exit code and a stderr line matching PATTERN
-  local code=$1 pat=$2; shift 2
-  "$BIN" "$@" >"$tmp/out" 2>"$tmp/err"
-  local rc=$?
-  if [ "$rc" -ne "$code" ] || ! grep -q -- "$pat" "$tmp/err"; then
-    echo "FAIL: armsweep $* -> exit $rc (want $code), stderr: $(head -c 300 "$tmp/err")"
-    fail=1
-  fi
-}
 
 # --- armsweep reach: bad input ------------------------------------------------------------------
 expect 1 "expected ANGLE=MIN:MAX" reach --limit elbow=-120:0
@@ -35,7 +21,7 @@ expect 1 "expected a whole number within 4..4000000" reach --samples 12x
 expect 1 "expected 'alpha' or 'hull'" reach --kind sphere
 expect 1 "--alpha applies to --kind alpha only" reach --kind hull --alpha 0.02
 expect 1 "--alpha = -1 m^2 out of range" reach --alpha -1
-expect 1 "written as .off or .ply" reach -o "$tmp/env.stl"
+expect 1 "written as .off or .ply" reach -o "$T/env.stl"
 expect 1 "give both --stature and --mass" reach --stature 1.8
 expect 1 "unexpected argument 'extra'" reach extra
 expect 1 "unknown or incomplete option" reach --bogus
@@ -44,18 +30,18 @@ expect 1 "the reach envelope is empty" reach --samples 500 --limit alpha1=10:10 
   --limit alpha8=0:0 --limit alpha9=0:0
 expect 1 "without volume" reach --samples 500 --limit alpha1=10:10 --limit alpha2=0:0 \
   --limit alpha3=0:0 --limit alpha7=0:0 --limit alpha8=0:0 --limit alpha9=0:0
-expect 2 "cannot open" reach --model "$tmp/nonexistent.yaml"
-expect 2 "cannot write" reach --samples 1000 -o "$tmp/no/such/dir/env.off"
-ls "$tmp"/no 2>/dev/null && { echo "FAIL: output directory appeared"; fail=1; }
+expect 2 "cannot open" reach --model "$T/nonexistent.yaml"
+expect 2 "cannot write" reach --samples 1000 -o "$T/no/such/dir/env.off"
+ls "$T"/no 2>/dev/null && { echo "FAIL: output directory appeared"; fail=1; }
 
 # --- armsweep reach: an OFF that reads back -----------------------------------------------------
-if ! "$BIN" reach --samples 20000 -o "$tmp/env.off" >"$tmp/reach.txt" 2>"$tmp/err"; then
-  echo "FAIL: reach -o env.off exited non-zero: $(head -c 300 "$tmp/err")"; fail=1
+if ! "$BIN" reach --samples 20000 -o "$T/env.off" >"$T/reach.txt" 2>"$T/err"; then
+  echo "FAIL: reach -o env.off exited non-zero: $(head -c 300 "$T/err")"; fail=1
 fi
-[ -e "$tmp/env.off.tmp" ] && { echo "FAIL: env.off.tmp left behind"; fail=1; }
-grep -q "volume: .* L = .* m^3" "$tmp/reach.txt" || { echo "FAIL: no volume line"; fail=1; }
+[ -e "$T/env.off.tmp" ] && { echo "FAIL: env.off.tmp left behind"; fail=1; }
+grep -q "volume: .* L = .* m^3" "$T/reach.txt" || { echo "FAIL: no volume line"; fail=1; }
 # OFF header: "OFF", comments, then "nv nf 0", nv vertex lines, nf triangle lines "3 i j k".
-awk -v want_litres="$(sed -n 's/.*volume: \([0-9.]*\) L.*/\1/p' "$tmp/reach.txt")" '
+awk -v want_litres="$(sed -n 's/.*volume: \([0-9.]*\) L.*/\1/p' "$T/reach.txt")" '
   NR == 1 { if ($0 != "OFF") { print "FAIL: first line " $0; bad = 1 } ; next }
   /^#/ { if ($0 ~ /units: millimetres/) mm = 1; next }
   !counts { nv = $1; nf = $2; counts = 1; next }
@@ -72,20 +58,20 @@ awk -v want_litres="$(sed -n 's/.*volume: \([0-9.]*\) L.*/\1/p' "$tmp/reach.txt"
     litres = vol * 1e-6
     if (litres < 0.999 * want_litres || litres > 1.001 * want_litres) {
       print "FAIL: file encloses " litres " L, the command printed " want_litres " L"; bad = 1 }
-    exit bad }' "$tmp/env.off" || fail=1
+    exit bad }' "$T/env.off" || fail=1
 # The same envelope as PLY, hull and left arm: the PLY header states its counts.
-if "$BIN" reach --samples 5000 --kind hull --side left -o "$tmp/env.ply" >"$tmp/out" 2>&1; then
-  nv=$(sed -n 's/^element vertex //p' "$tmp/env.ply"); nf=$(sed -n 's/^element face //p' "$tmp/env.ply")
-  body=$(awk '/^end_header/ { h = 1; next } h' "$tmp/env.ply" | wc -l)
+if "$BIN" reach --samples 5000 --kind hull --side left -o "$T/env.ply" >"$T/out" 2>&1; then
+  nv=$(sed -n 's/^element vertex //p' "$T/env.ply"); nf=$(sed -n 's/^element face //p' "$T/env.ply")
+  body=$(awk '/^end_header/ { h = 1; next } h' "$T/env.ply" | wc -l)
   [ "$((nv + nf))" -eq "$body" ] || { echo "FAIL: PLY counts $nv + $nf, body $body"; fail=1; }
-  grep -q "convex hull" "$tmp/out" || { echo "FAIL: hull not reported"; fail=1; }
+  grep -q "convex hull" "$T/out" || { echo "FAIL: hull not reported"; fail=1; }
 else
-  echo "FAIL: reach --kind hull -o env.ply: $(head -c 300 "$tmp/out")"; fail=1
+  echo "FAIL: reach --kind hull -o env.ply: $(head -c 300 "$T/out")"; fail=1
 fi
 # Tighter limits, smaller volume.
-vfull=$(sed -n 's/.*= \([0-9.]*\) m^3/\1/p' "$tmp/reach.txt")
-"$BIN" reach --samples 20000 --limit alpha4=-100:-30 >"$tmp/tight.txt" 2>&1
-vtight=$(sed -n 's/.*= \([0-9.]*\) m^3/\1/p' "$tmp/tight.txt")
+vfull=$(sed -n 's/.*= \([0-9.]*\) m^3/\1/p' "$T/reach.txt")
+"$BIN" reach --samples 20000 --limit alpha4=-100:-30 >"$T/tight.txt" 2>&1
+vtight=$(sed -n 's/.*= \([0-9.]*\) m^3/\1/p' "$T/tight.txt")
 awk -v a="$vtight" -v b="$vfull" 'BEGIN { exit !(a > 0 && a < b) }' ||
   { echo "FAIL: tightened elbow gives $vtight m^3, full $vfull m^3"; fail=1; }
 
@@ -95,19 +81,19 @@ expect 1 "--rim-tube needs --cockpit-mesh" case --rim-tube 10
 expect 1 "--rim-tube = 150 mm out of range" case --cockpit-mesh "$MESH" --rim-tube 150
 expect 1 "give --rim-tube or --rim-mesh" case --cockpit-mesh "$MESH" --rim-tube 10 --rim-mesh "$RIM"
 expect 1 "expected 'alpha' or 'hull'" case --reach-check --reach-kind box
-expect 2 "cannot open" case --cockpit-mesh "$tmp/nonexistent.off" -o "$tmp/x.csv"
-printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$tmp/bad.off"
-expect 1 "bad.off" case --cockpit-mesh "$tmp/bad.off" -o "$tmp/x.csv"
-ls "$tmp"/x.csv* 2>/dev/null && { echo "FAIL: x.csv written on a refused case"; fail=1; }
+expect 2 "cannot open" case --cockpit-mesh "$T/nonexistent.off" -o "$T/x.csv"
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$T/bad.off"
+expect 1 "bad.off" case --cockpit-mesh "$T/bad.off" -o "$T/x.csv"
+ls "$T"/x.csv* 2>/dev/null && { echo "FAIL: x.csv written on a refused case"; fail=1; }
 
 # Default case: clearance columns, all positive, no interference.
-if ! "$BIN" case --no-loads --cockpit-mesh "$MESH" --reach-check -o "$tmp/c.csv" >"$tmp/sum.txt" 2>&1
+if ! "$BIN" case --no-loads --cockpit-mesh "$MESH" --reach-check -o "$T/c.csv" >"$T/sum.txt" 2>&1
 then
-  echo "FAIL: case --cockpit-mesh exited non-zero: $(head -c 300 "$tmp/sum.txt")"; fail=1
+  echo "FAIL: case --cockpit-mesh exited non-zero: $(head -c 300 "$T/sum.txt")"; fail=1
 fi
-grep -q "reach check: 100.0 % of the knob path (801 frames)" "$tmp/sum.txt" ||
-  { echo "FAIL: reach check line: $(grep reach "$tmp/sum.txt")"; fail=1; }
-grep -q "no interference" "$tmp/sum.txt" || { echo "FAIL: summary says interference"; fail=1; }
+grep -q "reach check: 100.0 % of the knob path (801 frames)" "$T/sum.txt" ||
+  { echo "FAIL: reach check line: $(grep reach "$T/sum.txt")"; fail=1; }
+grep -q "no interference" "$T/sum.txt" || { echo "FAIL: summary says interference"; fail=1; }
 awk -F, '
   NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i
             n = split("clear_humerus_mm clear_ulna_mm clear_radius_mm clear_hand_mm interference", w, " ")
@@ -117,16 +103,16 @@ awk -F, '
   { rows++
     for (k = 1; k <= 4; k++) { v = $(col[w[k]]); if (!(v + 0 > 0)) { print "FAIL: row " NR " " w[k] " = " v; bad = 1; exit } }
     if ($(col["interference"]) != 0) { print "FAIL: interference on row " NR; bad = 1; exit } }
-  END { if (rows != 801) { print "FAIL: " rows " rows"; bad = 1 } ; exit bad }' "$tmp/c.csv" || fail=1
+  END { if (rows != 801) { print "FAIL: " rows " rows"; bad = 1 } ; exit bad }' "$T/c.csv" || fail=1
 
 # The shipped rim file (the 96 x 12 mesh of the default rim) gives the same columns as the
 # exact rim built from the wheel, to within the mesh's facet deviation (0.621 mm), and the
 # same interference flags. The hand column is not checked against a rim: equal either way.
-"$BIN" case --no-loads --cockpit-mesh "$MESH" --rim-mesh "$RIM" -o "$tmp/c2.csv" >/dev/null 2>&1 ||
+"$BIN" case --no-loads --cockpit-mesh "$MESH" --rim-mesh "$RIM" -o "$T/c2.csv" >/dev/null 2>&1 ||
   { echo "FAIL: case --rim-mesh exited non-zero"; fail=1; }
-paste -d, <(cut -d, -f1 "$tmp/c.csv") <(rev "$tmp/c.csv" | cut -d, -f1-5 | rev) >"$tmp/a"
-paste -d, <(cut -d, -f1 "$tmp/c2.csv") <(rev "$tmp/c2.csv" | cut -d, -f1-5 | rev) >"$tmp/b"
-paste -d, "$tmp/a" "$tmp/b" | awk -F, '
+paste -d, <(cut -d, -f1 "$T/c.csv") <(rev "$T/c.csv" | cut -d, -f1-5 | rev) >"$T/a"
+paste -d, <(cut -d, -f1 "$T/c2.csv") <(rev "$T/c2.csv" | cut -d, -f1-5 | rev) >"$T/b"
+paste -d, "$T/a" "$T/b" | awk -F, '
   NR == 1 { next }
   { if ($1 != $7 || $6 != $12) { print "FAIL: row " NR ": time or interference differ"; bad = 1; exit }
     for (k = 2; k <= 5; k++) { d = $k - $(k + 6); if (d < 0) d = -d; if (d > mx) mx = d }
@@ -138,30 +124,30 @@ paste -d, "$tmp/a" "$tmp/b" | awk -F, '
 
 # A left arm in the mirrored cockpit (mesh mirrored in Y) has the same clearance.
 awk 'NR == 1 || /^#/ { print; next } !c { print; c = 1; nv = $1; next }
-     v < nv { printf "%s %s %s\n", $1, -$2, $3; v++; next } { print }' "$MESH" >"$tmp/left.off"
+     v < nv { printf "%s %s %s\n", $1, -$2, $3; v++; next } { print }' "$MESH" >"$T/left.off"
 "$BIN" case --no-loads --side left --center 400,-180,-150 --knob-angle 90 --to -180 \
-  --cockpit-mesh "$tmp/left.off" -o "$tmp/l.csv" >/dev/null 2>&1 ||
+  --cockpit-mesh "$T/left.off" -o "$T/l.csv" >/dev/null 2>&1 ||
   { echo "FAIL: left case exited non-zero"; fail=1; }
-paste -d, <(cut -d, -f1 "$tmp/l.csv") <(rev "$tmp/l.csv" | cut -d, -f1-5 | rev) >"$tmp/l"
+paste -d, <(cut -d, -f1 "$T/l.csv") <(rev "$T/l.csv" | cut -d, -f1-5 | rev) >"$T/l"
 awk -F, 'NR == FNR { for (i = 2; i <= NF; i++) r[FNR, i] = $i; next }
          FNR > 1 { for (i = 2; i <= 5; i++) if ((r[FNR, i] - $i) ^ 2 > 4e-6) {
                      print "FAIL: left arm row " FNR " col " i ": " $i " vs " r[FNR, i]; bad = 1; exit } }
-         END { exit bad }' "$tmp/a" "$tmp/l" || fail=1
+         END { exit bad }' "$T/a" "$T/l" || fail=1
 
 # A box through the default posture's forearm is interference: a finding, exit 0.
-printf 'OFF\n8 12 0\n300 -60 -250\n420 -60 -250\n420 60 -250\n300 60 -250\n300 -60 -130\n420 -60 -130\n420 60 -130\n300 60 -130\n3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n3 2 3 7\n3 2 7 6\n3 1 2 6\n3 1 6 5\n3 3 0 4\n3 3 4 7\n' >"$tmp/box.off"
-if "$BIN" case --no-loads --to 10 --duration 1 --cockpit-mesh "$tmp/box.off" -o "$tmp/i.csv" >"$tmp/i.txt" 2>&1; then
-  grep -q "interference on .* frames" "$tmp/i.txt" || { echo "FAIL: no interference reported"; fail=1; }
-  awk -F, 'NR > 1 && $NF == 1 { n++ } END { exit !(n > 0) }' "$tmp/i.csv" ||
+printf 'OFF\n8 12 0\n300 -60 -250\n420 -60 -250\n420 60 -250\n300 60 -250\n300 -60 -130\n420 -60 -130\n420 60 -130\n300 60 -130\n3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n3 2 3 7\n3 2 7 6\n3 1 2 6\n3 1 6 5\n3 3 0 4\n3 3 4 7\n' >"$T/box.off"
+if "$BIN" case --no-loads --to 10 --duration 1 --cockpit-mesh "$T/box.off" -o "$T/i.csv" >"$T/i.txt" 2>&1; then
+  grep -q "interference on .* frames" "$T/i.txt" || { echo "FAIL: no interference reported"; fail=1; }
+  awk -F, 'NR > 1 && $NF == 1 { n++ } END { exit !(n > 0) }' "$T/i.csv" ||
     { echo "FAIL: no interference flag in the CSV"; fail=1; }
 else
-  echo "FAIL: interference case exited non-zero: $(head -c 300 "$tmp/i.txt")"; fail=1
+  echo "FAIL: interference case exited non-zero: $(head -c 300 "$T/i.txt")"; fail=1
 fi
 
 # --skip-unreachable: a wheel 2 m away is refused before solving, exit 3, nothing written.
 expect 3 "case skipped: the knob path leaves the reach envelope at frame 0" \
-  case --center 2400,180,-150 --skip-unreachable --reach-samples 5000 -o "$tmp/far.csv"
-ls "$tmp"/far.csv* 2>/dev/null && { echo "FAIL: far.csv written"; fail=1; }
+  case --center 2400,180,-150 --skip-unreachable --reach-samples 5000 -o "$T/far.csv"
+ls "$T"/far.csv* 2>/dev/null && { echo "FAIL: far.csv written"; fail=1; }
 
 [ "$fail" -eq 0 ] && echo "e2e_reach: ok"
 exit "$fail"

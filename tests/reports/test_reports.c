@@ -43,6 +43,7 @@ static const CaseDef kCases[N] = {
 
 // clang-format on
 
+// The string type of docs/hdf5.md: variable-length UTF-8.
 static hid_t strType(void) {
   hid_t t = H5Tcopy(H5T_C_S1);
   H5Tset_size(t, H5T_VARIABLE);
@@ -50,49 +51,54 @@ static hid_t strType(void) {
   return t;
 }
 
-static void attrStr(hid_t obj, const char* name, const char* v) {
-  hid_t t = strType(), sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, t, &v);
-  H5Aclose(a);
+// Strings named `name` in loc: the n strings v as a dataset, or with n = 0 the one string v[0]
+// as a scalar dataset, or (attr) as a scalar attribute.
+static void putStrings(hid_t loc, const char* name, const char* const* v, hsize_t n, int attr) {
+  hid_t t = strType();
+  hid_t sp = n ? H5Screate_simple(1, &n, NULL) : H5Screate(H5S_SCALAR);
+  if (attr) {
+    hid_t a = H5Acreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, t, v);
+    H5Aclose(a);
+  } else {
+    hid_t d = H5Dcreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
+    H5Dclose(d);
+  }
   H5Sclose(sp);
   H5Tclose(t);
 }
 
-static void strings(hid_t f, const char* path, const char* const* v, hsize_t n) {
-  hid_t t = strType(), sp = H5Screate_simple(1, &n, NULL);
-  hid_t d = H5Dcreate2(f, path, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
-  H5Dclose(d);
-  H5Sclose(sp);
-  H5Tclose(t);
-}
+// A dataset of doubles: its path (also its long name), dimensions, values and units.
+typedef struct {
+  const char* path;
+  int rank;
+  const hsize_t* dims;
+  const double* v;
+  const char* units;
+} Doubles;
 
-static void doubles(hid_t f, const char* path, int rank, const hsize_t* dims, const double* v,
-                    const char* units) {
-  H5LTmake_dataset_double(f, path, rank, dims, v);
-  H5LTset_attribute_string(f, path, "units", units);
-  H5LTset_attribute_string(f, path, "long_name", path);
+static void doubles(hid_t f, const Doubles* d, size_t n) {
+  for (size_t i = 0; i < n; i++) {
+    H5LTmake_dataset_double(f, d[i].path, d[i].rank, d[i].dims, d[i].v);
+    H5LTset_attribute_string(f, d[i].path, "units", d[i].units);
+    H5LTset_attribute_string(f, d[i].path, "long_name", d[i].path);
+  }
 }
 
 // The hand-made results file; with_clearance adds /metrics/clearance_min_mm (case 1 < 0).
 static void makeResults(const char* path, int with_clearance) {
   hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   cr_assert(f >= 0);
-  attrStr(f, "format_name", "armsweep-results");
-  attrStr(f, "study_name", "hand-made");
-  attrStr(f, "state", "interrupted");
-  attrStr(f, "study_sha256", "0123");
+  static const char* const attrs[4][2] = {{"format_name", "armsweep-results"},
+                                          {"study_name", "hand-made"},
+                                          {"state", "interrupted"},
+                                          {"study_sha256", "0123"}};
+  for (int i = 0; i < 4; i++)
+    putStrings(f, attrs[i][0], &attrs[i][1], 0, 1);
   const char* spec = "study: hand-made\ntask:\n  steering: {mode: torque, torque_Nm: 1}\n";
-  {
-    hid_t t = strType(), sp = H5Screate(H5S_SCALAR);
-    H5Gclose(H5Gcreate2(f, "/study", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-    hid_t d = H5Dcreate2(f, "/study/spec_yaml", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &spec);
-    H5Dclose(d);
-    H5Sclose(sp);
-    H5Tclose(t);
-  }
+  H5Gclose(H5Gcreate2(f, "/study", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  putStrings(f, "/study/spec_yaml", &spec, 0, 0);
   static const char* const mus[M] = {"deltoid", "biceps_brachii_ulna"};
   static const char* const jn[6] = {"O", "B", "A", "C", "D", "knob"};
   static const char* const pn[NP] = {"knob_angle_deg", "knob_height_mm", "torque_Nm"};
@@ -101,15 +107,21 @@ static void makeResults(const char* path, int with_clearance) {
   static const char* const sd[S] = {"first profile", ""};
   static const char* const sm[S] = {"paper", "paper"};
   static const char* const ss[S] = {"right", "left"};
-  strings(f, "/muscle", mus, M);
-  strings(f, "/joint", jn, 6);
-  strings(f, "/parameter", pn, NP);
-  strings(f, "/parameter_units", pu, NP);
-  strings(f, "/subject", sn, S);
   H5Gclose(H5Gcreate2(f, "/subjects", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  strings(f, "/subjects/description", sd, S);
-  strings(f, "/subjects/model", sm, S);
-  strings(f, "/subjects/side", ss, S);
+  const struct {
+    const char* path;
+    const char* const* v;
+    hsize_t n;
+  } lists[] = {{"/muscle", mus, M},
+               {"/joint", jn, 6},
+               {"/parameter", pn, NP},
+               {"/parameter_units", pu, NP},
+               {"/subject", sn, S},
+               {"/subjects/description", sd, S},
+               {"/subjects/model", sm, S},
+               {"/subjects/side", ss, S}};
+  for (size_t i = 0; i < sizeof(lists) / sizeof(lists[0]); i++)
+    putStrings(f, lists[i].path, lists[i].v, lists[i].n, 0);
   uint8_t swept[NP] = {1, 1, 0};
   hsize_t np = NP;
   H5LTmake_dataset(f, "/parameter_swept", 1, &np, H5T_NATIVE_UINT8, swept);
@@ -118,12 +130,14 @@ static void makeResults(const char* path, int with_clearance) {
   double f0[S * M] = {240, 45, 240, 90}, amin[S * 9], amax[S * 9];
   for (int i = 0; i < S * 9; i++)
     amin[i] = -90, amax[i] = 90;
-  doubles(f, "/subjects/stature_m", 1, &ds, st, "m");
-  doubles(f, "/subjects/body_mass_kg", 1, &ds, ma, "kg");
-  doubles(f, "/subjects/strength_factor", 2, dsm, sf, "1");
-  doubles(f, "/subjects/F0_N", 2, dsm, f0, "N");
-  doubles(f, "/subjects/alpha_min_deg", 2, dsa, amin, "deg");
-  doubles(f, "/subjects/alpha_max_deg", 2, dsa, amax, "deg");
+  const Doubles subjects[] = {
+      {"/subjects/stature_m", 1, &ds, st, "m"},
+      {"/subjects/body_mass_kg", 1, &ds, ma, "kg"},
+      {"/subjects/strength_factor", 2, dsm, sf, "1"},
+      {"/subjects/F0_N", 2, dsm, f0, "N"},
+      {"/subjects/alpha_min_deg", 2, dsa, amin, "deg"},
+      {"/subjects/alpha_max_deg", 2, dsa, amax, "deg"}};
+  doubles(f, subjects, sizeof(subjects) / sizeof(subjects[0]));
 
   H5Gclose(H5Gcreate2(f, "/cases", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
   H5Gclose(H5Gcreate2(f, "/metrics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
@@ -180,24 +194,27 @@ static void makeResults(const char* path, int with_clearance) {
   H5LTmake_dataset(f, "/cases/status", 1, &dn, H5T_NATIVE_UINT8, status);
   H5LTmake_dataset(f, "/cases/n_frames", 1, &dn, H5T_NATIVE_INT32, nfr);
   H5LTmake_dataset(f, "/cases/frame_status_count", 2, dfs, H5T_NATIVE_INT32, fsc);
-  doubles(f, "/cases/knob_angle_deg", 1, &dn, ka, "deg");
-  doubles(f, "/cases/knob_height_mm", 1, &dn, kh, "mm");
-  doubles(f, "/cases/torque_Nm", 1, &dn, tq, "N*m");
-  doubles(f, "/cases/status_theta_deg", 1, &dn, sth, "deg");
-  doubles(f, "/metrics/H_peak", 1, &dn, H, "1");
-  doubles(f, "/metrics/H_peak_theta_deg", 1, &dn, Hth, "deg");
-  doubles(f, "/metrics/demand_peak", 1, &dn, dem, "1");
-  doubles(f, "/metrics/demand_peak_theta_deg", 1, &dn, demth, "deg");
-  doubles(f, "/metrics/torque_required_peak_Nm", 1, &dn, treq, "N*m");
-  doubles(f, "/metrics/margin_min_Nm", 1, &dn, mar, "N*m");
-  doubles(f, "/metrics/margin_min_theta_deg", 1, &dn, marth, "deg");
-  doubles(f, "/metrics/reaction_force_peak_N", 2, dj, rf, "N");
-  doubles(f, "/metrics/reaction_force_peak_theta_deg", 2, dj, rfth, "deg");
-  doubles(f, "/metrics/reaction_moment_peak_Nm", 2, dj, rm, "N*m");
-  doubles(f, "/metrics/reaction_moment_peak_theta_deg", 2, dj, rfth, "deg");
-  doubles(f, "/metrics/activation_peak", 2, dm, act, "1");
-  doubles(f, "/metrics/activation_peak_theta_deg", 2, dm, actth, "deg");
-  if (with_clearance) doubles(f, "/metrics/clearance_min_mm", 1, &dn, clr, "mm");
+  const Doubles perCase[] = {
+      {"/cases/knob_angle_deg", 1, &dn, ka, "deg"},
+      {"/cases/knob_height_mm", 1, &dn, kh, "mm"},
+      {"/cases/torque_Nm", 1, &dn, tq, "N*m"},
+      {"/cases/status_theta_deg", 1, &dn, sth, "deg"},
+      {"/metrics/H_peak", 1, &dn, H, "1"},
+      {"/metrics/H_peak_theta_deg", 1, &dn, Hth, "deg"},
+      {"/metrics/demand_peak", 1, &dn, dem, "1"},
+      {"/metrics/demand_peak_theta_deg", 1, &dn, demth, "deg"},
+      {"/metrics/torque_required_peak_Nm", 1, &dn, treq, "N*m"},
+      {"/metrics/margin_min_Nm", 1, &dn, mar, "N*m"},
+      {"/metrics/margin_min_theta_deg", 1, &dn, marth, "deg"},
+      {"/metrics/reaction_force_peak_N", 2, dj, rf, "N"},
+      {"/metrics/reaction_force_peak_theta_deg", 2, dj, rfth, "deg"},
+      {"/metrics/reaction_moment_peak_Nm", 2, dj, rm, "N*m"},
+      {"/metrics/reaction_moment_peak_theta_deg", 2, dj, rfth, "deg"},
+      {"/metrics/activation_peak", 2, dm, act, "1"},
+      {"/metrics/activation_peak_theta_deg", 2, dm, actth, "deg"}};
+  doubles(f, perCase, sizeof(perCase) / sizeof(perCase[0]));
+  const Doubles clearance = {"/metrics/clearance_min_mm", 1, &dn, clr, "mm"};
+  doubles(f, &clearance, with_clearance ? 1 : 0);
   H5LTmake_dataset_float(f, "/envelope/activation", 3, de, env);
   H5LTmake_dataset_float(f, "/envelope/theta_deg", 2, dth, eth);
   H5Fclose(f);

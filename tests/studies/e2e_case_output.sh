@@ -5,8 +5,6 @@
 # Exit 0 pass, 77 skip, else fail.
 set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
-fails=0
-check() { if [ "$1" != 0 ]; then echo "FAIL: $2"; fails=$((fails + 1)); else echo "ok: $2"; fi; }
 cd "$T" || exit 1
 
 # 1. An hour at 10 kHz (36 million frames, about 60 GB) is refused at once, nothing written.
@@ -30,5 +28,4 @@ grep -q "case stopped by signal 15: nothing written" err.txt; check $? "the stop
 "$BIN" case --duration 2 --rate 50 -o small.csv > out.txt; rc=$?
 [ "$rc" = 0 ] && ! grep -q "about" out.txt && [ -f small.csv ]; check $? "a small case: no estimate line, written (exit $rc)"
 
-echo "e2e_case_output: $fails failure(s)"
-[ "$fails" = 0 ]
+finish e2e_case_output

@@ -9,8 +9,6 @@
 # Exit 0 pass, 77 skip, else fail.
 set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
-fails=0
-check() { if [ "$1" != 0 ]; then echo "FAIL: $2"; fails=$((fails + 1)); else echo "ok: $2"; fi; }
 cd "$T" || exit 1
 
 # 24 cases; with 24 cases per shard its one shard (about 140 kB) is larger than results.h5
@@ -106,5 +104,4 @@ for what in run_status.json.tmp sessions.jsonl; do
   consistent "$d"; check $? "... the records agree with exit 2, no .tmp left"
 done
 
-echo "e2e_diskfull: $fails failure(s)"
-[ "$fails" = 0 ]
+finish e2e_diskfull

@@ -7,8 +7,6 @@
 # Exit 0 pass, 77 skip, else fail.
 set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
-fails=0
-check() { if [ "$1" != 0 ]; then echo "FAIL: $2"; fails=$((fails + 1)); else echo "ok: $2"; fi; }
 cd "$T" || exit 1
 
 # refused WHAT WANT ARGS...: armsweep ARGS exits 1 within a second with WANT in its message.
@@ -91,5 +89,4 @@ frames=$(($(wc -l < long_out.csv) - 1))
 [ "$rc" = 0 ] || [ "$rc" = 3 ]; check $? "case --csv of 3 million rows: exit $rc, $frames frames in $ms ms"
 [ "$frames" = 6000 ] && [ "$ms" -lt 8000 ]; check $? "... 6000 frames in less than 8 s ($ms ms)"
 
-echo "e2e_inputs: $fails failure(s)"
-[ "$fails" = 0 ]
+finish e2e_inputs

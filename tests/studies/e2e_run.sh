@@ -8,8 +8,6 @@ set -u
 need_py h5py
 STUDY=$ROOT/tests/studies/kill.yaml
 CMP="$PY $ROOT/tests/studies/h5compare.py"
-fails=0
-check() { if [ "$1" != 0 ]; then echo "FAIL: $2"; fails=$((fails + 1)); else echo "ok: $2"; fi; }
 
 # A complete run exits 0, or 3 when some cases could not be solved; every completion of this
 # study must give the exit code of the reference run.
@@ -112,5 +110,4 @@ else
   check 1 "full disk: exit 2 (got $rc)"
 fi
 
-echo "e2e_run: $fails failure(s)"
-[ "$fails" = 0 ]
+finish e2e_run

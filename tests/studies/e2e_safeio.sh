@@ -9,8 +9,6 @@
 set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
 need_py h5py
-fails=0
-check() { if [ "$1" != 0 ]; then echo "FAIL: $2"; fails=$((fails + 1)); else echo "ok: $2"; fi; }
 cd "$T" || exit 1
 
 cat > s.yaml <<'EOF'
@@ -161,5 +159,4 @@ assert shlex.split(cl) == ["armsweep", "run", "s.yaml", "-o", "out dir; rm -rf x
 PYEOF
 check $? "results.h5 command_line: shell-quoted, splits back into the words given"
 
-echo "e2e_safeio: $fails failure(s)"
-[ "$fails" = 0 ]
+finish e2e_safeio

@@ -12,8 +12,6 @@
 set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
 SIGRUN="$PY $ROOT/tests/common/sigrun.py"
-fails=0
-check() { if [ "$1" != 0 ]; then echo "FAIL: $2"; fails=$((fails + 1)); else echo "ok: $2"; fi; }
 cd "$T" || exit 1
 
 cp "$ROOT/tests/studies/signals.yaml" long.yaml
@@ -90,5 +88,4 @@ for sig in TERM INT; do
   echo "case: shutdown latency $(ms "$line") ms after SIG$sig"
 done
 
-echo "e2e_signals: $fails failure(s)"
-[ "$fails" = 0 ]
+finish e2e_signals

@@ -5,25 +5,20 @@
 # 7.9 N m, the one-handed torque of C7-C8 tetraplegic drivers (Mitarai 1992), on every frame.
 # Exit 0 pass, 77 skip, anything else fail. $ASW_BIN: the binary.
 set -u
-BIN=${ASW_BIN:-build/armsweep}
-[ -x "$BIN" ] || { echo "e2e_models: no binary $BIN"; exit 77; }
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-"$BIN" case --model paper -o "$tmp/p.csv" >"$tmp/p.txt" || { echo "FAIL: paper case"; fail=1; }
-"$BIN" case --model corrected -o "$tmp/c.csv" >"$tmp/c.txt" || { echo "FAIL: corrected case"; fail=1; }
-grep -Eq '^  over capacity +[0-9]+ frames' "$tmp/p.txt" ||
-  { echo "FAIL: the paper model is no longer over capacity on the default turn"; fail=1; }
-grep -q 'over capacity' "$tmp/c.txt" &&
-  { echo "FAIL: the corrected model is over capacity on the default turn"; fail=1; }
+. "${ASW_ROOT:-.}/tests/common/e2e.sh"
+"$BIN" case --model paper -o "$T/p.csv" >"$T/p.txt" || no "paper case"
+"$BIN" case --model corrected -o "$T/c.csv" >"$T/c.txt" || no "corrected case"
+grep -Eq '^  over capacity +[0-9]+ frames' "$T/p.txt" ||
+  no "the paper model is no longer over capacity on the default turn"
+grep -q 'over capacity' "$T/c.txt" && no "the corrected model is over capacity on the default turn"
 # capacity_Nm column of the corrected run: minimum over the frames.
-col=$(head -n 1 "$tmp/c.csv" | tr ',' '\n' | grep -n '^capacity_Nm$' | cut -d: -f1)
+col=$(head -n 1 "$T/c.csv" | tr ',' '\n' | grep -n '^capacity_Nm$' | cut -d: -f1)
 if [ -z "$col" ]; then
-  echo "FAIL: no capacity_Nm column"; fail=1
+  no "no capacity_Nm column"
 else
-  min=$(tail -n +2 "$tmp/c.csv" | cut -d, -f"$col" | sort -g | head -n 1)
+  min=$(tail -n +2 "$T/c.csv" | cut -d, -f"$col" | sort -g | head -n 1)
   awk -v m="$min" 'BEGIN { exit !(m > 7.9) }' ||
-    { echo "FAIL: corrected capacity down to $min N m (want > 7.9 N m)"; fail=1; }
+    no "corrected capacity down to $min N m (want > 7.9 N m)"
+  echo "e2e_models: corrected capacity >= $min N m"
 fi
-[ "$fail" -eq 0 ] && echo "e2e_models: ok (corrected capacity >= $min N m)"
-exit "$fail"
+finish e2e_models

@@ -6,22 +6,16 @@
 # input refused with a message and exit 1 (2 for a missing file).
 # Exit 0 pass, 77 skip, anything else fail. $ASW_BIN: the binary; $ASW_ROOT: the repository.
 set -u
-BIN=${ASW_BIN:-build/armsweep}
-ROOT=${ASW_ROOT:-.}
-[ -x "$BIN" ] || { echo "e2e_strength: no binary $BIN"; exit 77; }
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-no() { echo "FAIL: $*"; fail=1; }
+. "${ASW_ROOT:-.}/tests/common/e2e.sh"
 
 # strength: one row per angle, the columns of docs/strength.md, limiting muscles at 1.
-"$BIN" strength --action elbow_flexion --from 30 --to 90 --step 30 -o "$tmp/s.csv" >"$tmp/s.txt" ||
+"$BIN" strength --action elbow_flexion --from 30 --to 90 --step 30 -o "$T/s.csv" >"$T/s.txt" ||
   no "strength exited $?"
-[ "$(wc -l <"$tmp/s.csv")" -eq 4 ] || no "strength: $(wc -l <"$tmp/s.csv") lines, want 4"
-head -1 "$tmp/s.csv" | grep -q '^elbow_flexion_deg,torque_Nm,passive_Nm,status,limiting,act_' ||
-  no "strength: header $(head -c 80 "$tmp/s.csv")"
-grep -q 'limited by .*biceps_brachii_long' "$tmp/s.txt" || no "strength: summary $(cat "$tmp/s.txt")"
-/usr/bin/python3 - "$tmp/s.csv" <<'EOF' || no "strength: limiting muscles not at activation 1"
+[ "$(wc -l <"$T/s.csv")" -eq 4 ] || no "strength: $(wc -l <"$T/s.csv") lines, want 4"
+head -1 "$T/s.csv" | grep -q '^elbow_flexion_deg,torque_Nm,passive_Nm,status,limiting,act_' ||
+  no "strength: header $(head -c 80 "$T/s.csv")"
+grep -q 'limited by .*biceps_brachii_long' "$T/s.txt" || no "strength: summary $(cat "$T/s.txt")"
+$PY - "$T/s.csv" <<'EOF' || no "strength: limiting muscles not at activation 1"
 import csv, sys
 for r in csv.DictReader(open(sys.argv[1])):
     lim = [m for m in r["limiting"].split(";") if m]
@@ -30,12 +24,12 @@ for r in csv.DictReader(open(sys.argv[1])):
     assert float(r["torque_Nm"]) > 20, r["torque_Nm"]
 EOF
 # A subject by name weakens it; balancing every joint never adds strength.
-"$BIN" strength --action elbow_flexion --from 90 --to 90 --subject c6_tetraplegia -o "$tmp/c6.csv" \
-  >"$tmp/c6.txt" || no "strength --subject exited $?"
-grep -q "subject 'c6_tetraplegia'" "$tmp/c6.txt" || no "strength --subject: $(cat "$tmp/c6.txt")"
-"$BIN" strength --action elbow_flexion --from 90 --to 90 --balance all -o "$tmp/b.csv" >/dev/null ||
+"$BIN" strength --action elbow_flexion --from 90 --to 90 --subject c6_tetraplegia -o "$T/c6.csv" \
+  >"$T/c6.txt" || no "strength --subject exited $?"
+grep -q "subject 'c6_tetraplegia'" "$T/c6.txt" || no "strength --subject: $(cat "$T/c6.txt")"
+"$BIN" strength --action elbow_flexion --from 90 --to 90 --balance all -o "$T/b.csv" >/dev/null ||
   no "strength --balance all exited $?"
-/usr/bin/python3 - "$tmp/s.csv" "$tmp/c6.csv" "$tmp/b.csv" <<'EOF' || no "strength: subject or balance"
+$PY - "$T/s.csv" "$T/c6.csv" "$T/b.csv" <<'EOF' || no "strength: subject or balance"
 import csv, sys
 t90 = [float(r["torque_Nm"]) for r in csv.DictReader(open(sys.argv[1]))][-1]
 c6 = float(next(csv.DictReader(open(sys.argv[2])))["torque_Nm"])
@@ -44,43 +38,42 @@ assert 0 < c6 < 0.5 * t90, (c6, t90)
 assert bal <= t90 + 1e-9, (bal, t90)
 EOF
 # Bad input: exit 1 with the allowed values; a missing profile: exit 2.
-"$BIN" strength --action elbow 2>"$tmp/e.txt"
-[ $? -eq 1 ] && grep -q 'expected one of shoulder_flexion' "$tmp/e.txt" || no "strength --action elbow: $(cat "$tmp/e.txt")"
-"$BIN" strength --action elbow_flexion --balance knee 2>"$tmp/e.txt"
-[ $? -eq 1 ] && grep -q "unknown joint 'knee'" "$tmp/e.txt" || no "--balance knee: $(cat "$tmp/e.txt")"
-"$BIN" strength --action elbow_flexion --subject c6_tetraplegia --model paper 2>"$tmp/e.txt"
+"$BIN" strength --action elbow 2>"$T/e.txt"
+[ $? -eq 1 ] && grep -q 'expected one of shoulder_flexion' "$T/e.txt" || no "strength --action elbow: $(cat "$T/e.txt")"
+"$BIN" strength --action elbow_flexion --balance knee 2>"$T/e.txt"
+[ $? -eq 1 ] && grep -q "unknown joint 'knee'" "$T/e.txt" || no "--balance knee: $(cat "$T/e.txt")"
+"$BIN" strength --action elbow_flexion --subject c6_tetraplegia --model paper 2>"$T/e.txt"
 [ $? -eq 1 ] || no "--subject with --model accepted"
-"$BIN" case --subject no_such_profile -o "$tmp/x.csv" 2>"$tmp/e.txt"
-[ $? -eq 2 ] && grep -q "cannot open" "$tmp/e.txt" || no "case --subject missing: $(cat "$tmp/e.txt")"
-[ ! -e "$tmp/x.csv" ] || no "case --subject missing left an output"
+"$BIN" case --subject no_such_profile -o "$T/x.csv" 2>"$T/e.txt"
+[ $? -eq 2 ] && grep -q "cannot open" "$T/e.txt" || no "case --subject missing: $(cat "$T/e.txt")"
+[ ! -e "$T/x.csv" ] || no "case --subject missing left an output"
 
 # case with a profile file: its name, side and strength; the median capacity in the summary.
-cat >"$tmp/mine.yaml" <<'EOF'
+cat >"$T/mine.yaml" <<'EOF'
 name: mine
 side: right
 strength:
   mmt: {groups: {elbow_extensor: 3}}
 EOF
-"$BIN" case --subject "$tmp/mine.yaml" --duration 2 --rate 20 --knob torque -o "$tmp/m.csv" >"$tmp/m.txt" ||
+"$BIN" case --subject "$T/mine.yaml" --duration 2 --rate 20 --knob torque -o "$T/m.csv" >"$T/m.txt" ||
   no "case --subject FILE exited $?"
-grep -q "subject 'mine', model 'corrected'" "$tmp/m.txt" || no "case summary: $(head -1 "$tmp/m.txt")"
-grep -q "median steering capacity" "$tmp/m.txt" || no "case: no median capacity"
-printf 'name: bad\nstrength:\n  isncsci: {level: C6, key_muscles: {C7: 4}}\n' >"$tmp/bad.yaml"
-"$BIN" case --subject "$tmp/bad.yaml" 2>"$tmp/e.txt"
-[ $? -eq 1 ] && grep -q "bad.yaml:3:.*key muscle C7 = 4 with motor level C6" "$tmp/e.txt" ||
-  no "inconsistent ISNCSCI grades: $(cat "$tmp/e.txt")"
+grep -q "subject 'mine', model 'corrected'" "$T/m.txt" || no "case summary: $(head -1 "$T/m.txt")"
+grep -q "median steering capacity" "$T/m.txt" || no "case: no median capacity"
+printf 'name: bad\nstrength:\n  isncsci: {level: C6, key_muscles: {C7: 4}}\n' >"$T/bad.yaml"
+"$BIN" case --subject "$T/bad.yaml" 2>"$T/e.txt"
+[ $? -eq 1 ] && grep -q "bad.yaml:3:.*key muscle C7 = 4 with motor level C6" "$T/e.txt" ||
+  no "inconsistent ISNCSCI grades: $(cat "$T/e.txt")"
 
 # calibrate: the shipped model is the fit; a changed factor is caught.
-"$BIN" calibrate "$ROOT/engine/models/calibration/healthy-male.yaml" --check -o "$tmp/cal.csv" \
-  >"$tmp/cal.txt" || no "calibrate --check exited $?"
-grep -q 'inside mean +- SD: 13 of 13 fitted' "$tmp/cal.txt" || no "calibrate: $(tail -3 "$tmp/cal.txt")"
-[ "$(wc -l <"$tmp/cal.csv")" -eq 18 ] || no "calibrate CSV: $(wc -l <"$tmp/cal.csv") lines"
-sed 's/F0_scale: 0.6497 /F0_scale: 0.7000 /' "$ROOT/engine/models/corrected.yaml" >"$tmp/changed.yaml"
-grep -q 'F0_scale: 0.7000' "$tmp/changed.yaml" || no "could not change a factor"
-sed "s|^model: corrected|model: $tmp/changed.yaml|" \
-  "$ROOT/engine/models/calibration/healthy-male.yaml" >"$tmp/cal2.yaml"
-"$BIN" calibrate "$tmp/cal2.yaml" --check >"$tmp/cal2.txt" 2>&1
-[ $? -eq 3 ] && grep -q "F0_scale 0.7000" "$tmp/cal2.txt" || no "calibrate --check missed a changed factor"
+"$BIN" calibrate "$ROOT/engine/models/calibration/healthy-male.yaml" --check -o "$T/cal.csv" \
+  >"$T/cal.txt" || no "calibrate --check exited $?"
+grep -q 'inside mean +- SD: 13 of 13 fitted' "$T/cal.txt" || no "calibrate: $(tail -3 "$T/cal.txt")"
+[ "$(wc -l <"$T/cal.csv")" -eq 18 ] || no "calibrate CSV: $(wc -l <"$T/cal.csv") lines"
+sed 's/F0_scale: 0.6497 /F0_scale: 0.7000 /' "$ROOT/engine/models/corrected.yaml" >"$T/changed.yaml"
+grep -q 'F0_scale: 0.7000' "$T/changed.yaml" || no "could not change a factor"
+sed "s|^model: corrected|model: $T/changed.yaml|" \
+  "$ROOT/engine/models/calibration/healthy-male.yaml" >"$T/cal2.yaml"
+"$BIN" calibrate "$T/cal2.yaml" --check >"$T/cal2.txt" 2>&1
+[ $? -eq 3 ] && grep -q "F0_scale 0.7000" "$T/cal2.txt" || no "calibrate --check missed a changed factor"
 
-[ "$fail" -eq 0 ] && echo "e2e_strength: ok"
-exit "$fail"
+finish e2e_strength
