@@ -88,13 +88,16 @@ static void printRow(FILE* out, const aswrResults* r, const aswrRanking* rk, int
     fprintf(out, "tie on %s, ordered by %s%s", aswr_keyDef(rk->key)->name, tie,
             note[0] ? "; " : "");
   }
-  fprintf(out, "%s\n", note);
+  fprintf(out, "%s%s%s\n", note, r->partial[0] && (note[0] || tie[0]) ? "; " : "",
+          r->partial[0] ? "partial reading" : "");
 }
 
 void aswr_printRanking(FILE* out, const aswrResults* r, const aswrRanking* rk, int only, int top) {
   const aswrKeyDef* kd = aswr_keyDef(rk->key);
   int pk[ASWR_MAXPARAM];
   int npk = aswr_layoutParams(r, pk);
+  // A partial reading says so before anything else, and in every verdict below.
+  if (r->partial[0]) fprintf(out, "%s\n", r->partial);
   fprintf(out, "study %s: %lld cases; layouts ranked by %s (%s first)\n", r->study_name,
           (long long)r->n, kd->label, kd->higher_better ? "highest" : "lowest");
   fprintf(out, "ties (equal at the shown precision) are ordered by");
@@ -108,8 +111,9 @@ void aswr_printRanking(FILE* out, const aswrResults* r, const aswrRanking* rk, i
   for (int s = 0; s < r->nsub; s++) {
     if (only >= 0 && s != only) continue;
     int64_t b = rk->first[s], e = rk->first[s + 1], nr = rk->nranked[s];
-    fprintf(out, "\nsubject %s: %lld usable layouts, %lld listed apart\n", r->subject[s],
-            (long long)nr, (long long)(e - b - nr));
+    fprintf(out, "\nsubject %s: %lld usable layouts, %lld listed apart%s\n", r->subject[s],
+            (long long)nr, (long long)(e - b - nr),
+            r->partial[0] ? " (PARTIAL READING: only the cases that could be read)" : "");
     int64_t show = top > 0 && top < nr ? top : nr;
     if (nr > 0) printHeader(out, r, pk, npk);
     for (int64_t i = 0; i < show; i++)
@@ -125,7 +129,7 @@ void aswr_printRanking(FILE* out, const aswrResults* r, const aswrRanking* rk, i
         fprintf(out, "  case %lld", (long long)c);
         for (int k = 0; k < npk; k++)
           fprintf(out, " %s=%g", r->param[pk[k]], aswr_param(r, c, pk[k]));
-        fprintf(out, ": %s\n", why);
+        fprintf(out, ": %s%s\n", why, r->partial[0] ? " (partial reading)" : "");
       }
       if (shown < nx) fprintf(out, "  ... %lld more (see the CSV)\n", (long long)(nx - shown));
     }
@@ -138,6 +142,12 @@ void aswr_printRanking(FILE* out, const aswrResults* r, const aswrRanking* rk, i
 int aswr_writeRankingCsv(FILE* out, const aswrResults* r, const aswrRanking* rk, int only) {
   int pk[ASWR_MAXPARAM];
   int npk = aswr_layoutParams(r, pk);
+  // A partial reading: a comment line first (pandas: comment="#"), and every row's note says so.
+  if (r->partial[0]) {
+    fputs("# ", out);
+    for (const char* p = r->partial; *p; p++) fputc(*p == '\n' || *p == '\r' ? ' ' : *p, out);
+    fputc('\n', out);
+  }
   fputs(
       "subject,rank,case,by,value,demand_peak_pct,demand_peak_theta_deg,margin_min_Nm,"
       "margin_min_theta_deg,torque_required_peak_Nm,H_peak,reaction_force_max_N,"
@@ -177,7 +187,14 @@ int aswr_writeRankingCsv(FILE* out, const aswrResults* r, const aswrRanking* rk,
     aswr_reasonText(why, sizeof(why), r, c, rk->excl[c], rk->key, 0);
     aswr_noteText(note, sizeof(note), r, c);
     csvStr(out, why, 0);
-    csvStr(out, rk->excl[c] ? "" : note, 0);
+    if (r->partial[0]) {
+      char pn[300];
+      snprintf(pn, sizeof(pn), "%s%spartial reading", rk->excl[c] ? "" : note,
+               !rk->excl[c] && note[0] ? "; " : "");
+      csvStr(out, pn, 0);
+    } else {
+      csvStr(out, rk->excl[c] ? "" : note, 0);
+    }
     fputc('\n', out);
   }
   return ferror(out) ? -1 : 0;

@@ -236,12 +236,20 @@ static int wanted(const Rep* R, int s) {
 static void writeHead(Rep* R) {
   const aswrResults* r = R->r;
   char title[300];
-  snprintf(title, sizeof(title), "Steering assessment: %s", r->study_name);
+  snprintf(title, sizeof(title), "%sSteering assessment: %s", r->partial[0] ? "PARTIAL: " : "",
+           r->study_name);
   htmlf(R,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>");
   esc(R, title);
-  htmlf(R, "</title><style>%s</style></head><body>\n<header>", kCss);
+  htmlf(R, "</title><style>%s</style></head><body>\n", kCss);
+  // A partial reading says so before anything else (and in every verdict).
+  if (r->partial[0]) {
+    htmlf(R, "<p class=\"note partial\"><b>");
+    esc(R, r->partial);
+    htmlf(R, "</b></p>\n");
+  }
+  htmlf(R, "<header>");
   aswr_docHeading(R->d, 1, "top", title);
   char now[40];
   time_t t = time(NULL);
@@ -325,7 +333,8 @@ static void writeSummary(Rep* R) {
         }
         j++;
       }
-      aswr_cellText(&row[j], "%s", pass ? "PASS" : "FAIL");
+      aswr_cellText(&row[j], "%s%s", pass ? "PASS" : "FAIL",
+                    r->partial[0] ? " (partial reading)" : "");
       snprintf(row[j].cls, sizeof(row[j].cls), "%s", pass ? "pass" : "fail");
       j++;
       for (int i = 0; i < R->nlay; i++) {
@@ -656,7 +665,8 @@ static void passFail(Rep* R, int s) {
     j = 0;
     for (int i = 0; i < R->ntask; i++)
       paramCell(&row[j++], R, c, R->task[i]);
-    aswr_cellText(&row[j], "%s", pass ? "PASS" : "FAIL");
+    aswr_cellText(&row[j], "%s%s", pass ? "PASS" : "FAIL",
+                  r->partial[0] ? " (partial reading)" : "");
     snprintf(row[j].cls, sizeof(row[j].cls), "%s", pass ? "pass" : "fail");
     j++;
     aswr_cellNum(&row[j++], r->torque_req[c], 2, "/metrics/torque_required_peak_Nm", c, -1, 1);
@@ -1301,6 +1311,14 @@ int aswr_buildReport(aswrDoc* d, const aswrResults* r, const aswrReportOpt* o) {
   R.row = malloc(sizeof(double) * (size_t)(r->nmus ? r->nmus : 1));
   int rc = -1;
   if (R.act && R.th && R.row && setupGroups(&R) == 0) {
+    // A partial reading: the first line of the Markdown and CSV tables says so (the HTML says
+    // it first in its body, writeHead).
+    if (r->partial[0] && d->format == ASWR_FMT_MD) aswr_docPara(d, r->partial, 1);
+    if (r->partial[0] && d->format == ASWR_FMT_CSV) {
+      aswr_bufPuts(&d->out, "# ");
+      aswr_bufPuts(&d->out, r->partial);
+      aswr_bufPuts(&d->out, "\n");
+    }
     writeHead(&R);
     writeSummary(&R);
     writeStudy(&R);

@@ -67,13 +67,27 @@ static hid_t strType(void) {
   return t;
 }
 
+// An attribute with exactly one element (a hostile file may give it any shape), or -1.
+static hid_t openScalarAttr(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) return -1;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  if (a < 0) return -1;
+  hid_t sp = H5Aget_space(a);
+  hssize_t np = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+  if (sp >= 0) H5Sclose(sp);
+  if (np != 1) {
+    H5Aclose(a);
+    return -1;
+  }
+  return a;
+}
+
 static void readAttrStr(hid_t obj, const char* name, char* out, size_t cap) {
   out[0] = '\0';
-  if (H5Aexists(obj, name) <= 0) return;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  hid_t a = openScalarAttr(obj, name);
   if (a < 0) return;
   hid_t ft = H5Aget_type(a);
-  if (H5Tget_class(ft) == H5T_STRING) {
+  if (H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0) {
     hid_t t = strType();
     char* v = NULL;
     if (H5Aread(a, t, &v) >= 0 && v) {
@@ -89,11 +103,13 @@ static void readAttrStr(hid_t obj, const char* name, char* out, size_t cap) {
 }
 
 static int64_t readAttrI64(hid_t obj, const char* name, int64_t dflt) {
-  if (H5Aexists(obj, name) <= 0) return dflt;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  hid_t a = openScalarAttr(obj, name);
+  if (a < 0) return dflt;
+  hid_t ft = H5Aget_type(a);
   int64_t v = dflt;
-  if (a < 0 || H5Aread(a, H5T_NATIVE_INT64, &v) < 0) v = dflt;
-  if (a >= 0) H5Aclose(a);
+  if (H5Tget_class(ft) != H5T_INTEGER || H5Aread(a, H5T_NATIVE_INT64, &v) < 0) v = dflt;
+  H5Tclose(ft);
+  H5Aclose(a);
   return v;
 }
 
@@ -137,9 +153,37 @@ static int readAll(hid_t f, const char* path, hid_t mtype, void* out) {
   return rc < 0 ? -1 : 0;
 }
 
+// Open shard i of a run directory read shard by shard.
+static hid_t openShard(const aswrResults* r, int64_t i) {
+  char path[4200];
+  snprintf(path, sizeof(path), "%s/shards/shard_%06lld.h5", r->dir, (long long)r->shard_index[i]);
+  return H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+}
+
+// A per-case dataset ([N] when k == 0, else [N][k]) of N = r->n cases as mtype (rowbytes per
+// case) into out: from the file itself, or from each listed shard, whose dataset must be
+// [count] or [count][k] (cases of shards not listed keep what out holds). 0 or -1.
+static int readCaseAll(const aswrResults* r, hid_t f, const char* path, hid_t mtype,
+                       size_t rowbytes, hsize_t k, void* out) {
+  if (r->nshard == 0) return readAll(f, path, mtype, out);
+  for (int64_t i = 0; i < r->nshard; i++) {  // none when nshard = -1 (nothing readable)
+    hid_t sf = openShard(r, i);
+    hsize_t dims[3];
+    const int rank = sf >= 0 ? shapeOf(sf, path, dims) : -1;
+    int ok = rank == (k ? 2 : 1) && dims[0] == (hsize_t)r->shard_count[i] && (!k || dims[1] == k);
+    ok = ok && readAll(sf, path, mtype,
+                       (char*)out + (size_t)(r->shard_index[i] * r->shard_cases) * rowbytes) == 0;
+    if (sf >= 0) H5Fclose(sf);
+    if (!ok) return -1;
+  }
+  return 0;
+}
+
 // A numeric dataset of shape [n] (k == 0) or [n][k] as a new double array; NULL with msg.
+// cases: read a per-case dataset through readCaseAll (NaN for the cases it does not cover);
+// NULL for the other tables.
 static double* readDoubles(hid_t f, const char* path, hsize_t n, hsize_t k, int* code, char* msg,
-                           size_t cap) {
+                           size_t cap, const aswrResults* cases) {
   hsize_t dims[3];
   int rank = shapeOf(f, path, dims);
   if (rank < 0) {
@@ -157,7 +201,10 @@ static double* readDoubles(hid_t f, const char* path, hsize_t n, hsize_t k, int*
     *code = fail(msg, cap, ASWR_EIO, "out of memory reading %s", path);
     return NULL;
   }
-  if (cnt && readAll(f, path, H5T_NATIVE_DOUBLE, v) != 0) {
+  for (size_t i = 0; cases && i < cnt; i++) v[i] = (double)NAN;
+  if (cnt && (cases ? readCaseAll(cases, f, path, H5T_NATIVE_DOUBLE,
+                                  sizeof(double) * (k ? (size_t)k : 1), k, v)
+                    : readAll(f, path, H5T_NATIVE_DOUBLE, v)) != 0) {
     free(v);
     *code = fail(msg, cap, ASWR_EIO, "cannot read dataset %s", path);
     return NULL;
@@ -272,6 +319,8 @@ void aswr_close(aswrResults* r) {
   free(r->clearance);
   free(r->clearance_th);
   free(r->bin_theta);
+  free(r->shard_index);
+  free(r->shard_count);
   memset(r, 0, sizeof(*r));
 }
 
@@ -289,11 +338,13 @@ static char** subjectStrings(hid_t f, const char* path, int nsub) {
 }
 
 // Optional per-subject numbers [nsub] (k == 0) or [nsub][k]; NULL when absent or malformed.
-static double* optionalDoubles(hid_t f, const char* path, hsize_t n, hsize_t k) {
+// cases: a per-case dataset (readDoubles).
+static double* optionalDoubles(hid_t f, const char* path, hsize_t n, hsize_t k,
+                               const aswrResults* cases) {
   int code;
   char dummy[8];
   if (!exists(f, path)) return NULL;
-  return readDoubles(f, path, n, k, &code, dummy, sizeof(dummy));
+  return readDoubles(f, path, n, k, &code, dummy, sizeof(dummy), cases);
 }
 
 // The clearance metric, once the geometry adds it: the first f64 [N] dataset under /metrics
@@ -316,7 +367,7 @@ static void findClearance(aswrResults* r, hid_t f) {
       snprintf(path, sizeof(path), "/metrics/%s", name);
       hsize_t dims[3];
       if (shapeOf(f, path, dims) != 1 || dims[0] != (hsize_t)r->n) continue;
-      double* v = optionalDoubles(f, path, (hsize_t)r->n, 0);
+      double* v = optionalDoubles(f, path, (hsize_t)r->n, 0, r);
       if (!v) continue;
       char units[32];
       hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
@@ -330,7 +381,7 @@ static void findClearance(aswrResults* r, hid_t f) {
       snprintf(r->clearance_path, sizeof(r->clearance_path), "%s", path);
       char thp[200];
       snprintf(thp, sizeof(thp), "%s_theta_deg", path);
-      r->clearance_th = optionalDoubles(f, thp, (hsize_t)r->n, 0);
+      r->clearance_th = optionalDoubles(f, thp, (hsize_t)r->n, 0, r);
     }
   }
   H5Gclose(g);
@@ -368,7 +419,7 @@ static int readTables(aswrResults* r, hid_t f, char* msg, size_t cap) {
   }
   r->param_swept = calloc((size_t)r->nparam + 1, sizeof(int));
   if (!r->param_swept) return fail(msg, cap, ASWR_EIO, "out of memory");
-  double* sw = optionalDoubles(f, "/parameter_swept", (hsize_t)r->nparam, 0);
+  double* sw = optionalDoubles(f, "/parameter_swept", (hsize_t)r->nparam, 0, NULL);
   for (int i = 0; sw && i < r->nparam; i++)
     r->param_swept[i] = sw[i] != 0;
   free(sw);
@@ -381,14 +432,14 @@ static int readTables(aswrResults* r, hid_t f, char* msg, size_t cap) {
   r->subj_side = subjectStrings(f, "/subjects/side", r->nsub);
   if (!r->subj_desc || !r->subj_model || !r->subj_side)
     return fail(msg, cap, ASWR_EIO, "out of memory");
-  r->stature_m = optionalDoubles(f, "/subjects/stature_m", S, 0);
-  r->mass_kg = optionalDoubles(f, "/subjects/body_mass_kg", S, 0);
+  r->stature_m = optionalDoubles(f, "/subjects/stature_m", S, 0, NULL);
+  r->mass_kg = optionalDoubles(f, "/subjects/body_mass_kg", S, 0, NULL);
   if (M > 0) {
-    r->strength = optionalDoubles(f, "/subjects/strength_factor", S, M);
-    r->F0_N = optionalDoubles(f, "/subjects/F0_N", S, M);
+    r->strength = optionalDoubles(f, "/subjects/strength_factor", S, M, NULL);
+    r->F0_N = optionalDoubles(f, "/subjects/F0_N", S, M, NULL);
   }
-  r->amin_deg = optionalDoubles(f, "/subjects/alpha_min_deg", S, ASWR_NANGLE);
-  r->amax_deg = optionalDoubles(f, "/subjects/alpha_max_deg", S, ASWR_NANGLE);
+  r->amin_deg = optionalDoubles(f, "/subjects/alpha_min_deg", S, ASWR_NANGLE, NULL);
+  r->amax_deg = optionalDoubles(f, "/subjects/alpha_max_deg", S, ASWR_NANGLE, NULL);
   return ASWR_OK;
 }
 
@@ -419,10 +470,17 @@ static int readCases(aswrResults* r, hid_t f, char* msg, size_t cap) {
   if (shapeOf(f, "/cases/frame_status_count", dims) != 2 || dims[0] != N || dims[1] != ASWR_NFS) {
     return fail(msg, cap, ASWR_EINPUT, "missing dataset /cases/frame_status_count (or not [N][6])");
   }
-  if (N > 0 && (readAll(f, "/cases/status", H5T_NATIVE_UINT8, r->status) != 0 ||
-                readAll(f, "/cases/subject", H5T_NATIVE_INT32, r->subj) != 0 ||
-                readAll(f, "/cases/n_frames", H5T_NATIVE_INT32, r->n_frames) != 0 ||
-                readAll(f, "/cases/frame_status_count", H5T_NATIVE_INT32, r->fcount) != 0)) {
+  // The fill values of docs/hdf5.md for the cases no listed shard holds (not run).
+  memset(r->status, 0, n1);
+  memset(r->n_frames, 0, n1 * sizeof(int32_t));
+  memset(r->fcount, 0, n1 * ASWR_NFS * sizeof(int32_t));
+  for (size_t c = 0; c < n1; c++) r->subj[c] = -1;
+  if (N > 0 &&
+      (readCaseAll(r, f, "/cases/status", H5T_NATIVE_UINT8, 1, 0, r->status) != 0 ||
+       readCaseAll(r, f, "/cases/subject", H5T_NATIVE_INT32, 4, 0, r->subj) != 0 ||
+       readCaseAll(r, f, "/cases/n_frames", H5T_NATIVE_INT32, 4, 0, r->n_frames) != 0 ||
+       readCaseAll(r, f, "/cases/frame_status_count", H5T_NATIVE_INT32, 4 * ASWR_NFS, ASWR_NFS,
+                   r->fcount) != 0)) {
     return fail(msg, cap, ASWR_EIO, "cannot read the case table of '%s'", r->path);
   }
   for (int64_t c = 0; c < r->n; c++) {
@@ -440,23 +498,23 @@ static int readCases(aswrResults* r, hid_t f, char* msg, size_t cap) {
   for (int k = 0; k < r->nparam; k++) {
     char path[160];
     snprintf(path, sizeof(path), "/cases/%s", r->param[k]);
-    double* v = readDoubles(f, path, N, 0, &code, msg, cap);
+    double* v = readDoubles(f, path, N, 0, &code, msg, cap, r);
     if (!v) return code;
     for (int64_t c = 0; c < r->n; c++)
       r->p[(size_t)c * (size_t)r->nparam + (size_t)k] = v[c];
     free(v);
   }
   for (size_t i = 0; i < sizeof(kScalars) / sizeof(kScalars[0]); i++) {
-    double* v = readDoubles(f, kScalars[i].path, N, 0, &code, msg, cap);
+    double* v = readDoubles(f, kScalars[i].path, N, 0, &code, msg, cap, r);
     if (!v) return code;
     *memberD(r, kScalars[i].off) = v;
   }
   for (size_t i = 0; i < sizeof(kJointRows) / sizeof(kJointRows[0]); i++) {
-    double* v = readDoubles(f, kJointRows[i].path, N, ASWR_NJOINT, &code, msg, cap);
+    double* v = readDoubles(f, kJointRows[i].path, N, ASWR_NJOINT, &code, msg, cap, r);
     if (!v) return code;
     *memberD(r, kJointRows[i].off) = v;
   }
-  r->H_mean = optionalDoubles(f, "/metrics/H_mean", N, 0);
+  r->H_mean = optionalDoubles(f, "/metrics/H_mean", N, 0, r);
   for (int64_t c = 0; c < r->n; c++) {
     if (isfinite(r->margin[c])) r->has_margin = 1;
   }
@@ -480,7 +538,8 @@ static void readEnvelopeAxis(aswrResults* r, hid_t f) {
       H5Dclose(d);
       r->rate_hz = (double)mhz / 1000.0;
     }
-  } else if ((r->bin_theta = optionalDoubles(f, "/theta_bin_deg", (hsize_t)r->env_len, 0))) {
+  } else if ((r->bin_theta = optionalDoubles(f, "/theta_bin_deg", (hsize_t)r->env_len, 0,
+                                             NULL))) {
     r->env = ASWR_ENV_BINNED;
   }
 }
@@ -488,6 +547,24 @@ static void readEnvelopeAxis(aswrResults* r, hid_t f) {
 static int isDir(const char* p) {
   struct stat st;
   return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+static int openFile(aswrResults* r, const char* path, char* msg, size_t cap);
+
+int aswr_runDir(const char* path, char* dir, size_t cap) {
+  if (isDir(path)) {
+    snprintf(dir, cap, "%s", path);
+    return 1;
+  }
+  // A results.h5 inside a run directory (a shards/ folder beside it) is that run's index.
+  const char* slash = strrchr(path, '/');
+  const char* base = slash ? slash + 1 : path;
+  if (strcmp(base, "results.h5") != 0) return 0;
+  int dl = slash ? (int)(slash - path) : 1;
+  snprintf(dir, cap, "%.*s", dl, slash ? path : ".");
+  char sh[4200];
+  snprintf(sh, sizeof(sh), "%s/shards", dir);
+  return isDir(sh);
 }
 
 int aswr_open(aswrResults* r, const char* path, char* msg, size_t cap) {
@@ -501,29 +578,25 @@ int aswr_open(aswrResults* r, const char* path, char* msg, size_t cap) {
     r->is_rundir = 1;
   } else {
     snprintf(r->path, sizeof(r->path), "%s", path);
-    // A results.h5 inside a run directory (a shards/ folder beside it) is that run's index.
-    const char* slash = strrchr(path, '/');
-    const char* base = slash ? slash + 1 : path;
-    if (strcmp(base, "results.h5") == 0) {
-      int dl = slash ? (int)(slash - path) : 1;
-      snprintf(r->dir, sizeof(r->dir), "%.*s", dl, slash ? path : ".");
-      char sh[4200];
-      snprintf(sh, sizeof(sh), "%s/shards", r->dir);
-      r->is_rundir = isDir(sh);
-      if (!r->is_rundir) r->dir[0] = '\0';
-    }
+    r->is_rundir = aswr_runDir(path, r->dir, sizeof(r->dir));
+    if (!r->is_rundir) r->dir[0] = '\0';
   }
+  return openFile(r, path, msg, cap);
+}
+
+// Open r->path (set by the callers) and read it.
+static int openFile(aswrResults* r, const char* path, char* msg, size_t cap) {
   if (access(r->path, F_OK) != 0) {
     int e = errno;
     int rc = fail(msg, cap, ASWR_EIO, "cannot read '%s': %s%s", r->path, strerror(e),
                   isDir(path) ? " (not a run directory, or the run has not written it yet)" : "");
-    memset(r, 0, sizeof(*r));
+    aswr_close(r);
     return rc;
   }
   if (H5Fis_hdf5(r->path) <= 0) {
     int rc = fail(msg, cap, ASWR_EIO, "cannot read '%s': not an HDF5 file (corrupt or truncated)",
                   r->path);
-    memset(r, 0, sizeof(*r));
+    aswr_close(r);
     return rc;
   }
   hid_t f = H5Fopen(r->path, H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -571,6 +644,47 @@ int aswr_open(aswrResults* r, const char* path, char* msg, size_t cap) {
   return ASWR_OK;
 }
 
+int aswr_openRun(aswrResults* r, const char* dir, const aswrShards* sh, const char* note,
+                 char* msg, size_t cap) {
+  memset(r, 0, sizeof(*r));
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  if (cap) msg[0] = '\0';
+  snprintf(r->path, sizeof(r->path), "%s/results.h5", dir);
+  snprintf(r->dir, sizeof(r->dir), "%s", dir);
+  r->is_rundir = 1;
+  snprintf(r->partial, sizeof(r->partial), "%s", note ? note : "");
+  r->shard_cases = sh->shard_cases > 0 ? sh->shard_cases : 1;
+  r->nshard = sh->n;
+  r->shard_index = malloc(sizeof(int64_t) * (size_t)(sh->n + 1));
+  r->shard_count = malloc(sizeof(int64_t) * (size_t)(sh->n + 1));
+  if (!r->shard_index || !r->shard_count) {
+    aswr_close(r);
+    return fail(msg, cap, ASWR_EIO, "out of memory");
+  }
+  for (int64_t i = 0; i < sh->n; i++) {
+    r->shard_index[i] = sh->index[i];
+    r->shard_count[i] = sh->count[i];
+    const int64_t first = sh->index[i] * r->shard_cases;
+    if (first < 0 || sh->count[i] < 0 || first + sh->count[i] > sh->ncases ||
+        (i > 0 && sh->index[i] <= sh->index[i - 1])) {
+      aswr_close(r);
+      return fail(msg, cap, ASWR_EINPUT, "'%s': inconsistent list of shards", dir);
+    }
+  }
+  // No shards to read: nothing is read from results.h5's own case datasets either.
+  if (sh->n == 0) r->nshard = -1;
+  int rc = openFile(r, r->path, msg, cap);
+  if (rc == ASWR_OK && r->n != sh->ncases) {
+    char p[4096];
+    snprintf(p, sizeof(p), "%s", r->path);
+    int64_t n = r->n;
+    aswr_close(r);
+    return fail(msg, cap, ASWR_EINPUT, "'%s' holds %lld cases, its run %lld", p, (long long)n,
+                (long long)sh->ncases);
+  }
+  return rc;
+}
+
 //------------------------------------------------------------------------------------------------
 // Lookups and per-case rows
 
@@ -594,6 +708,8 @@ double aswr_param(const aswrResults* r, int64_t c, int k) {
 }
 
 // Read the hyperslab [c, 0.., 0..] of a per-case dataset of the given rank and inner sizes.
+// For a run directory read shard by shard, the row is read from the shard holding case c, or is
+// NaN (mtype a float type) when no listed shard holds it.
 static int readSlab(const aswrResults* r, const char* dset, int64_t c, hid_t mtype, void* out,
                     int rank, const hsize_t* inner) {
   hid_t f = (hid_t)r->fid;
@@ -601,6 +717,47 @@ static int readSlab(const aswrResults* r, const char* dset, int64_t c, hid_t mty
   if (shapeOf(f, dset, dims) != rank || c < 0 || (hsize_t)c >= dims[0]) return -1;
   for (int k = 1; k < rank; k++) {
     if (dims[k] != inner[k - 1]) return -1;
+  }
+  if (r->nshard != 0) {
+    int64_t lo = 0, hi = r->nshard - 1, at = -1;
+    const int64_t sh = c / r->shard_cases;
+    while (lo <= hi) {
+      int64_t mid = (lo + hi) / 2;
+      if (r->shard_index[mid] == sh) {
+        at = mid;
+        break;
+      }
+      if (r->shard_index[mid] < sh) lo = mid + 1;
+      else hi = mid - 1;
+    }
+    size_t nel = 1;
+    for (int k = 1; k < rank; k++)
+      nel *= (size_t)inner[k - 1];
+    if (at < 0) {
+      if (H5Tequal(mtype, H5T_NATIVE_FLOAT) > 0) {
+        for (size_t i = 0; i < nel; i++)
+          ((float*)out)[i] = NAN;
+      } else {
+        for (size_t i = 0; i < nel; i++)
+          ((double*)out)[i] = (double)NAN;
+      }
+      return 0;
+    }
+    hid_t sf = openShard(r, at);
+    hsize_t sd[3];
+    int ok = sf >= 0 && shapeOf(sf, dset, sd) == rank && sd[0] == (hsize_t)r->shard_count[at];
+    for (int k = 1; ok && k < rank; k++)
+      ok = sd[k] == inner[k - 1];
+    int rc = -1;
+    if (ok) {
+      // The same read, on the shard, at the case's row within it.
+      aswrResults one = *r;
+      one.fid = (int64_t)sf;
+      one.nshard = 0;
+      rc = readSlab(&one, dset, c - sh * r->shard_cases, mtype, out, rank, inner);
+    }
+    if (sf >= 0) H5Fclose(sf);
+    return rc;
   }
   hid_t d = H5Dopen2(f, dset, H5P_DEFAULT);
   hid_t sp = H5Dget_space(d);

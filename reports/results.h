@@ -98,13 +98,44 @@ typedef struct aswrResults_ {
   int env_len;        // frames (F) or bins (B) per case
   double* bin_theta;  // [B] bin centres (binned)
   double rate_hz;     // frame rate (frames), 0 when unknown
+
+  // Where the per-case values come from: the results file itself (nshard = 0), or, for a run
+  // directory opened by aswr_openRun, its verified shards only; cases of other shards read as
+  // not run (the fill values of docs/hdf5.md).
+  int64_t nshard, shard_cases;
+  int64_t* shard_index;  // [nshard] ascending
+  int64_t* shard_count;  // [nshard] cases in each
+  // "" or what a partial reading leaves out: said on the first line of every output and in
+  // every verdict (rank's table and CSV, the report).
+  char partial[2048];
 } aswrResults;
+
+// The shards of a run directory a reader may read, as the caller checked them against the
+// run's records (studies/verify.h): ascending indices and their case counts.
+typedef struct aswrShards_ {
+  int64_t n;
+  const int64_t* index;
+  const int64_t* count;
+  int64_t shard_cases;  // cases per shard (shard i starts at case i * shard_cases)
+  int64_t ncases;       // cases of the run
+} aswrShards;
 
 // Open a results file: `path` is a run directory (its results.h5 is read) or a results file
 // (results.h5 or a packed file). Returns ASWR_OK, ASWR_EIO (missing or unreadable file) or
 // ASWR_EINPUT (an HDF5 file that is not armsweep results, or whose layout is inconsistent);
 // msg says which file and what. On failure *r holds nothing to free.
 int aswr_open(aswrResults* r, const char* path, char* msg, size_t cap);
+
+// Whether path is a run directory, or the results.h5 of one (a shards/ folder beside it); the
+// directory into dir.
+int aswr_runDir(const char* path, char* dir, size_t cap);
+
+// Open the results of a run directory shard by shard: names, subjects and attributes from
+// dir/results.h5, the per-case values from the listed shards only (each checked for the shape
+// results.h5 gives the dataset before it is read). note: "" or the partial reading's
+// description (kept in r->partial). Returns as aswr_open.
+int aswr_openRun(aswrResults* r, const char* dir, const aswrShards* sh, const char* note,
+                 char* msg, size_t cap);
 
 // Close the file and free everything; safe on a zeroed struct.
 void aswr_close(aswrResults* r);

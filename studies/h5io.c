@@ -187,20 +187,45 @@ static int attrI64(hid_t obj, const char* name, int64_t v) {
   return rc < 0 ? -1 : 0;
 }
 
+// A scalar attribute: 1 if it exists with one element (the reads below are then bounded).
+static int scalarAttr(hid_t obj, const char* name, hid_t* a) {
+  *a = -1;
+  if (H5Aexists(obj, name) <= 0) return 0;
+  *a = H5Aopen(obj, name, H5P_DEFAULT);
+  if (*a < 0) return 0;
+  hid_t sp = H5Aget_space(*a);
+  hssize_t np = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+  if (sp >= 0) H5Sclose(sp);
+  if (np != 1) {
+    H5Aclose(*a);
+    *a = -1;
+    return 0;
+  }
+  return 1;
+}
+
 static int64_t readAttrI64(hid_t obj, const char* name, int64_t dflt) {
-  if (H5Aexists(obj, name) <= 0) return dflt;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  hid_t a;
+  if (!scalarAttr(obj, name, &a)) return dflt;
+  hid_t ft = H5Aget_type(a);
   int64_t v = dflt;
-  if (a < 0 || H5Aread(a, H5T_NATIVE_INT64, &v) < 0) v = dflt;
-  if (a >= 0) H5Aclose(a);
+  if (ft < 0 || H5Tget_class(ft) != H5T_INTEGER || H5Aread(a, H5T_NATIVE_INT64, &v) < 0) v = dflt;
+  if (ft >= 0) H5Tclose(ft);
+  H5Aclose(a);
   return v;
 }
 
 static void readAttrStr(hid_t obj, const char* name, char* out, size_t cap) {
   out[0] = '\0';
-  if (H5Aexists(obj, name) <= 0) return;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-  if (a < 0) return;
+  hid_t a;
+  if (!scalarAttr(obj, name, &a)) return;
+  hid_t ft = H5Aget_type(a);
+  const bool vstr = ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0;
+  if (ft >= 0) H5Tclose(ft);
+  if (!vstr) {
+    H5Aclose(a);
+    return;
+  }
   hid_t t = strType();
   char* v = NULL;
   if (H5Aread(a, t, &v) >= 0 && v) {
@@ -417,6 +442,7 @@ int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* 
             attrI64(f, "shard_index", shard) == 0 && attrI64(f, "first_case", first) == 0 &&
             attrI64(f, "n_cases", count) == 0 && attrI64(f, "complete", complete) == 0 &&
             attrStr(f, "study_sha256", s->sha256) == 0 &&
+            attrStr(f, "study_canonical_sha256", s->canon_sha256) == 0 &&
             attrStr(f, "inputs_sha256", s->inputs_sha256) == 0 &&
             attrStr(f, "armsweep_version", asw_version()) == 0 &&
             attrStr(f, "git_rev", asw_gitrev()) == 0 &&
@@ -471,76 +497,259 @@ int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* 
   return rc;
 }
 
-int asws_h5ShardStatus(const char* path, int count, uint8_t* status, int* complete, char* sha,
-                       size_t sha_cap, char* msg, size_t cap) {
+//------------------------------------------------------------------------------------------------
+// Columns and bounded reads
+
+static const char* const kTypeNames[] = {"i64", "i32", "u32", "u8", "f64", "f32"};
+
+const char* asws_typeName(aswsType t) {
+  return (unsigned)t < 6 ? kTypeNames[t] : "?";
+}
+
+int asws_typeParse(const char* name, aswsType* t) {
+  for (int i = 0; i < 6; i++) {
+    if (strcmp(name, kTypeNames[i]) == 0) {
+      *t = (aswsType)i;
+      return 0;
+    }
+  }
+  return -1;
+}
+
+size_t asws_columnBytes(const aswsColumn* c) {
+  size_t n = asws_typeSize(c->type);
+  for (int k = 1; k < c->rank; k++) n *= (size_t)c->inner[k - 1];
+  return n;
+}
+
+int asws_columnsIndex(aswsColumns* cols) {
+  cols->istatus = cols->icrc = cols->ifilt = -1;
+  for (int i = 0; i < cols->n; i++) {
+    const char* p = cols->c[i].path;
+    if (strcmp(p, "/cases/status") == 0 && cols->c[i].type == ASWS_U8 && cols->c[i].rank == 1) {
+      cols->istatus = i;
+    } else if (strcmp(p, "/cases/crc32") == 0 && cols->c[i].type == ASWS_U32 &&
+               cols->c[i].rank == 1) {
+      cols->icrc = i;
+    } else if (strcmp(p, "/cases/reach_filtered") == 0 && cols->c[i].type == ASWS_U8 &&
+               cols->c[i].rank == 1) {
+      cols->ifilt = i;
+    }
+  }
+  return cols->istatus >= 0 && cols->icrc >= 0 ? 0 : -1;
+}
+
+void asws_studyColumns(const aswsStudy* s, aswsColumns* out) {
+  memset(out, 0, sizeof(*out));
+  const aswsOutput* o;
+  const int n = asws_outputs(s, &o);
+  for (int i = 0; i < n && i < ASWS_MAXCOL; i++) {
+    aswsColumn* c = &out->c[out->n++];
+    hsize_t dims[kMaxRank];
+    snprintf(c->path, sizeof(c->path), "%s", o[i].path);
+    c->type = o[i].type;
+    c->rank = shapeOf(s, &o[i], 1, dims);
+    for (int k = 1; k < c->rank; k++) c->inner[k - 1] = (int64_t)dims[k];
+  }
+  asws_columnsIndex(out);
+}
+
+// Open dataset `path` (NULL-safe when an intermediate group is missing).
+static hid_t openDataset(hid_t f, const char* path) {
+  return H5Dopen2(f, path, H5P_DEFAULT);
+}
+
+int asws_h5ReadColumn(hid_t f, const aswsColumn* c, int64_t count, void* out, const char* name,
+                      char* msg, size_t cap) {
+  hid_t d = openDataset(f, c->path);
+  if (d < 0) {
+    snprintf(msg, cap, "'%s': no dataset %s", name, c->path);
+    H5Eclear2(H5E_DEFAULT);
+    return -1;
+  }
+  int rc = -1;
+  hid_t sp = H5Dget_space(d), ft = H5Dget_type(d);
+  hsize_t dims[kMaxRank];
+  const int rank = sp >= 0 && H5Sget_simple_extent_type(sp) == H5S_SIMPLE
+                       ? H5Sget_simple_extent_ndims(sp)
+                       : -1;
+  bool shape = rank == c->rank && rank >= 1 && rank <= kMaxRank &&
+               H5Sget_simple_extent_dims(sp, dims, NULL) == rank && dims[0] == (hsize_t)count;
+  for (int k = 1; shape && k < rank; k++) shape = dims[k] == (hsize_t)c->inner[k - 1];
+  if (!shape) {
+    snprintf(msg, cap, "'%s': %s has another shape than the run's (expected %lld cases)", name,
+             c->path, (long long)count);
+  } else if (ft < 0 || H5Tequal(ft, fileType(c->type)) <= 0) {
+    snprintf(msg, cap, "'%s': %s is not of type %s", name, c->path, asws_typeName(c->type));
+  } else if (count > 0 &&
+             H5Dread(d, memType(c->type), H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0) {
+    h5Error(msg, cap, "cannot read a dataset of", name);
+  } else {
+    rc = 0;
+  }
+  if (ft >= 0) H5Tclose(ft);
+  if (sp >= 0) H5Sclose(sp);
+  H5Dclose(d);
+  H5Eclear2(H5E_DEFAULT);
+  return rc;
+}
+
+int asws_h5ShardAttrs(const char* path, int64_t v[3], char* inputs, size_t icap) {
+  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    return -1;
+  }
+  v[0] = readAttrI64(f, "shard_index", -1);
+  v[1] = readAttrI64(f, "first_case", -1);
+  v[2] = readAttrI64(f, "n_cases", -1);
+  if (inputs) readAttrStr(f, "inputs_sha256", inputs, icap);
+  H5Fclose(f);
+  H5Eclear2(H5E_DEFAULT);
+  return v[0] >= 0 && v[1] >= 0 && v[2] >= 0 ? 0 : -1;
+}
+
+int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, int64_t first,
+                      int64_t count, const char* canon, const char* text_sha, int level,
+                      aswsShardInfo* info, char* msg, size_t cap) {
+  memset(info, 0, sizeof(*info));
+  info->first_crc_bad = -1;
   hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) {
     h5Error(msg, cap, "cannot open", path);
     return -1;
   }
   int rc = -1;
-  int64_t n = readAttrI64(f, "n_cases", -1);
-  if (complete) *complete = (int)readAttrI64(f, "complete", 0);
-  if (sha) readAttrStr(f, "study_sha256", sha, sha_cap);
-  if (n != count) {
-    snprintf(msg, cap, "'%s' holds %lld cases, expected %d", path, (long long)n, count);
+  char fmt[32], sha[80] = "", tsha[80] = "";
+  readAttrStr(f, "format_name", fmt, sizeof(fmt));
+  const int64_t ix = readAttrI64(f, "shard_index", -1), f0 = readAttrI64(f, "first_case", -1);
+  const int64_t n = readAttrI64(f, "n_cases", -1);
+  info->complete = readAttrI64(f, "complete", 0) == 1;
+  readAttrStr(f, "study_canonical_sha256", sha, sizeof(sha));
+  readAttrStr(f, "study_sha256", tsha, sizeof(tsha));
+  unsigned char* col = NULL;
+  uLong* crc = NULL;
+  if (strcmp(fmt, "armsweep-shard") != 0) {
+    snprintf(msg, cap, "'%s' is not an armsweep shard (format_name '%s')", path, fmt);
+  } else if (ix != index || f0 != first || n != count) {
+    snprintf(msg, cap,
+             "'%s' holds shard %lld, cases %lld..+%lld; expected shard %lld, cases %lld..+%lld",
+             path, (long long)ix, (long long)f0, (long long)n, (long long)index,
+             (long long)first, (long long)count);
+  } else if (canon && (sha[0] ? strcmp(sha, canon) != 0 : !text_sha || strcmp(tsha, text_sha))) {
+    snprintf(msg, cap, "'%s' belongs to another study (study sha256 %.12s...)", path,
+             sha[0] ? sha : tsha);
   } else {
-    hid_t d = H5Dopen2(f, "/cases/status", H5P_DEFAULT);
-    if (d >= 0 && H5Dread(d, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, status) >= 0) {
-      rc = 0;
-    } else {
-      h5Error(msg, cap, "cannot read the case status of", path);
-    }
-    if (d >= 0) H5Dclose(d);
+    rc = 0;
   }
+  // Types and shapes of every column (metadata only), then the data the level asks for.
+  size_t maxb = 0;
+  for (int i = 0; rc == 0 && i < cols->n; i++) {
+    const aswsColumn* c = &cols->c[i];
+    const bool read = level >= ASWS_CHECK_CRC ||
+                      (level >= ASWS_CHECK_STATUS && (i == cols->istatus || i == cols->ifilt));
+    if (asws_columnBytes(c) * (size_t)count > maxb) maxb = asws_columnBytes(c) * (size_t)count;
+    if (!read) {
+      hid_t d = openDataset(f, c->path);
+      hid_t sp = d >= 0 ? H5Dget_space(d) : -1, ft = d >= 0 ? H5Dget_type(d) : -1;
+      hsize_t dims[kMaxRank];
+      bool ok = sp >= 0 && H5Sget_simple_extent_type(sp) == H5S_SIMPLE &&
+                H5Sget_simple_extent_ndims(sp) == c->rank &&
+                H5Sget_simple_extent_dims(sp, dims, NULL) == c->rank &&
+                dims[0] == (hsize_t)count && ft >= 0 && H5Tequal(ft, fileType(c->type)) > 0;
+      for (int k = 1; ok && k < c->rank; k++) ok = dims[k] == (hsize_t)c->inner[k - 1];
+      if (ft >= 0) H5Tclose(ft);
+      if (sp >= 0) H5Sclose(sp);
+      if (d >= 0) H5Dclose(d);
+      if (!ok) {
+        snprintf(msg, cap, "'%s': %s is missing or has another type or shape than the run's",
+                 path, c->path);
+        rc = -1;
+      }
+    }
+  }
+  if (rc == 0 && level >= ASWS_CHECK_STATUS && count > 0) {
+    col = malloc(maxb ? maxb : 1);
+    crc = level >= ASWS_CHECK_CRC ? malloc(sizeof(uLong) * (size_t)count) : NULL;
+    uint8_t* st = malloc((size_t)count);
+    if (!col || !st || (level >= ASWS_CHECK_CRC && !crc)) {
+      snprintf(msg, cap, "out of memory checking '%s'", path);
+      rc = -1;
+    }
+    for (int64_t c = 0; crc && c < count; c++) crc[c] = crc32(0L, Z_NULL, 0);
+    uint32_t* want = level >= ASWS_CHECK_CRC && rc == 0 ? malloc(4 * (size_t)count) : NULL;
+    if (level >= ASWS_CHECK_CRC && rc == 0 && !want) rc = -1;
+    // Status first (the CRC is checked for the cases that have one).
+    if (rc == 0) rc = asws_h5ReadColumn(f, &cols->c[cols->istatus], count, st, path, msg, cap);
+    for (int64_t c = 0; rc == 0 && c < count; c++) {
+      if (st[c] >= ASWS_NCASE_STATUS) {
+        snprintf(msg, cap, "'%s': case %lld has status %d (not a case status)", path,
+                 (long long)(first + c), st[c]);
+        rc = -1;
+      } else {
+        info->status[st[c]]++;
+      }
+    }
+    for (int i = 0; rc == 0 && i < cols->n; i++) {
+      const aswsColumn* cl = &cols->c[i];
+      const bool read = level >= ASWS_CHECK_CRC || i == cols->ifilt;
+      if (!read) continue;
+      const size_t b = asws_columnBytes(cl);
+      rc = asws_h5ReadColumn(f, cl, count, col, path, msg, cap);
+      if (rc != 0) break;
+      if (i == cols->ifilt) {
+        for (int64_t c = 0; c < count; c++) info->filtered += col[c] != 0;
+      }
+      if (level < ASWS_CHECK_CRC) continue;
+      if (i == cols->icrc) {
+        memcpy(want, col, 4 * (size_t)count);
+        continue;
+      }
+      for (int64_t c = 0; c < count; c++) crc[c] = crc32(crc[c], col + (size_t)c * b, (uInt)b);
+    }
+    for (int64_t c = 0; rc == 0 && want && c < count; c++) {
+      if (st[c] != ASWS_CASE_NOT_RUN && (uint32_t)crc[c] != want[c]) {
+        if (info->crc_bad++ == 0) info->first_crc_bad = first + c;
+      }
+    }
+    free(want);
+    free(st);
+  }
+  free(col);
+  free(crc);
   H5Fclose(f);
+  H5Eclear2(H5E_DEFAULT);
   return rc;
 }
 
 int asws_h5ReadShard(const aswsStudy* s, const aswsRecord* layout, const char* path,
-                     int64_t first, int count, unsigned char* recs, char* msg, size_t cap) {
-  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) {
-    h5Error(msg, cap, "cannot open", path);
+                     int64_t index, int64_t first, int count, unsigned char* recs, char* msg,
+                     size_t cap) {
+  aswsColumns cols;
+  asws_studyColumns(s, &cols);
+  aswsShardInfo info;
+  if (asws_h5CheckShard(path, &cols, index, first, count, s->canon_sha256, s->sha256,
+                        ASWS_CHECK_SHAPES, &info, msg, cap) != 0) {
     return -1;
   }
-  int64_t n = readAttrI64(f, "n_cases", -1), f0 = readAttrI64(f, "first_case", -1);
-  if (n != count || f0 != first) {
-    snprintf(msg, cap, "'%s' holds cases %lld..+%lld, expected %lld..+%d", path, (long long)f0,
-             (long long)n, (long long)first, count);
-    H5Fclose(f);
-    return -1;
-  }
-  const aswsOutput* o;
-  int nout = asws_outputs(s, &o);
   size_t maxcol = 0;
-  for (int i = 0; i < nout; i++) {
-    size_t nb = asws_typeSize(o[i].type) * asws_outputInner(s, &o[i]) * (size_t)count;
-    if (nb > maxcol) maxcol = nb;
+  for (int i = 0; i < cols.n; i++) {
+    if (asws_columnBytes(&cols.c[i]) * (size_t)count > maxcol) {
+      maxcol = asws_columnBytes(&cols.c[i]) * (size_t)count;
+    }
   }
   unsigned char* col = malloc(maxcol ? maxcol : 1);
-  bool ok = col != NULL;
-  for (int i = 0; ok && i < nout; i++) {
-    size_t nb = asws_typeSize(o[i].type) * asws_outputInner(s, &o[i]);
-    hid_t d = H5Dopen2(f, o[i].path, H5P_DEFAULT);
-    hsize_t dims[kMaxRank], want[kMaxRank];
-    int rank = shapeOf(s, &o[i], (hsize_t)count, want);
-    if (d >= 0) {
-      hid_t sp = H5Dget_space(d);
-      int r = H5Sget_simple_extent_dims(sp, dims, NULL);
-      H5Sclose(sp);
-      ok = r == rank;
-      for (int k = 0; ok && k < rank; k++) ok = dims[k] == want[k];
-      if (!ok) snprintf(msg, cap, "'%s': '%s' has another shape than the study's", path, o[i].path);
-    }
-    ok = ok && d >= 0 && H5Dread(d, memType(o[i].type), H5S_ALL, H5S_ALL, H5P_DEFAULT, col) >= 0;
-    if (d < 0 || (!ok && !msg[0])) h5Error(msg, cap, "cannot read", path);
-    if (d >= 0) H5Dclose(d);
-    if (ok) scatter(layout, i, nb, recs, count, col);
+  hid_t f = col ? H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
+  int rc = f >= 0 ? 0 : -1;
+  if (!col) snprintf(msg, cap, "out of memory reading '%s'", path);
+  if (col && f < 0) h5Error(msg, cap, "cannot open", path);
+  for (int i = 0; rc == 0 && i < cols.n; i++) {
+    rc = asws_h5ReadColumn(f, &cols.c[i], count, col, path, msg, cap);
+    if (rc == 0) scatter(layout, i, asws_columnBytes(&cols.c[i]), recs, count, col);
   }
+  if (f >= 0) H5Fclose(f);
   free(col);
-  H5Fclose(f);
-  return ok ? 0 : -1;
+  return rc;
 }
 
 //------------------------------------------------------------------------------------------------
@@ -554,6 +763,7 @@ static int writeStrings(hid_t f, const char* path, const char* const* v, hsize_t
   hid_t d = H5Dcreate2(f, path, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   herr_t rc = d >= 0 && n > 0 ? H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : 0;
   if (d >= 0) {
+    attrStr(d, "units", "");  // names and text have no unit (docs/hdf5.md)
     attrStr(d, "long_name", long_name);
     H5Dclose(d);
   }
@@ -623,6 +833,7 @@ static int writeProvenance(hid_t f, const aswsStudy* s, const aswsProv* p) {
   bad |= attrStr(f, "cgal_version", aswg_cgalVersion());
   bad |= attrStr(f, "study_name", s->name);
   bad |= attrStr(f, "study_sha256", s->sha256);
+  bad |= attrStr(f, "study_canonical_sha256", s->canon_sha256);
   bad |= attrStr(f, "inputs_sha256", s->inputs_sha256);
   bad |= attrStr(f, "model_note", s->model_note);
   bad |= attrStr(f, "command_line", p->command_line);
@@ -651,7 +862,9 @@ static int writeProvenance(hid_t f, const aswsStudy* s, const aswsProv* p) {
   bad |= d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &txt) < 0;
   if (d >= 0) {
     attrStr(d, "sha256", s->sha256);
+    attrStr(d, "canonical_sha256", s->canon_sha256);
     attrStr(d, "source", s->path);
+    attrStr(d, "units", "");
     attrStr(d, "long_name", "the study file, verbatim");
     H5Dclose(d);
   }
@@ -800,10 +1013,12 @@ static int writeTables(hid_t f, const aswsStudy* s) {
   return bad ? -1 : 0;
 }
 
-// One per-case dataset: a virtual dataset over the shards, or (pack) a real one filled from
-// them.
+// One per-case dataset: a virtual dataset over the listed shards, or (pack) a real one filled
+// from them by bounded reads (asws_h5ReadColumn: the shard's dataset must have the shape and
+// type the study gives it).
 static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, const char* src_path,
-                            const char* dir, int64_t K, int64_t nshards, const char* pack, char* msg, size_t cap) {
+                            const char* dir, int64_t K, const aswsShardList* sl, const char* pack,
+                            char* msg, size_t cap) {
   hsize_t dims[kMaxRank];
   int rank = shapeOf(s, o, (hsize_t)s->ncases, dims);
   makeGroups(f, o->path);
@@ -814,8 +1029,8 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
     unsigned char fill[8];
     fillValue(o, fill);
     H5Pset_fill_value(dcpl, memType(o->type), fill);
-    for (int64_t sh = 0; sh < nshards; sh++) {
-      int64_t first = sh * K, cnt = s->ncases - first < K ? s->ncases - first : K;
+    for (int64_t i = 0; i < sl->n; i++) {
+      const int64_t sh = sl->index[i], first = sh * K, cnt = sl->count[i];
       hsize_t sdims[kMaxRank], start[kMaxRank] = {0}, count[kMaxRank];
       shapeOf(s, o, (hsize_t)cnt, sdims);
       hid_t src = H5Screate_simple(rank, sdims, NULL);
@@ -830,6 +1045,8 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
     H5Sselect_all(sp);
   } else {
     dcpl = chunkedDcpl(o, rank, dims, s->compression > 0 ? s->compression : 1);
+    // A packed file stands alone: HDF5 checks each chunk's Fletcher-32 checksum when reading.
+    if (!isCompact(o, rank, dims)) H5Pset_fletcher32(dcpl);
   }
   hid_t d = H5Dcreate2(f, o->path, fileType(o->type), sp, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   H5Pclose(dcpl);
@@ -855,25 +1072,30 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
   }
   int rc = 0;
   if (pack) {
-    // Copy shard by shard (missing shards stay at the fill value).
-    size_t inner = asws_outputInner(s, o), es = asws_typeSize(o->type);
-    unsigned char* buf = malloc((size_t)K * inner * es);
+    // Copy shard by shard (shards not listed stay at the fill value).
+    aswsColumn col;
+    memset(&col, 0, sizeof(col));
+    snprintf(col.path, sizeof(col.path), "%s", src_path);
+    col.type = o->type;
+    col.rank = rank;
+    for (int k = 1; k < rank; k++) col.inner[k - 1] = (int64_t)dims[k];
+    unsigned char* buf = malloc((size_t)K * asws_columnBytes(&col) + 1);
     if (!buf) rc = -1;
-    for (int64_t sh = 0; rc == 0 && sh < nshards; sh++) {
+    for (int64_t i = 0; rc == 0 && i < sl->n; i++) {
       char name[64], path[2200];
+      const int64_t sh = sl->index[i], cnt = sl->count[i];
       asws_shardName(name, sizeof(name), sh);
       snprintf(path, sizeof(path), "%s/%s", dir, name);
-      if (access(path, R_OK) != 0) continue;
-      int64_t first = sh * K, cnt = s->ncases - first < K ? s->ncases - first : K;
-      hid_t sf = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-      hid_t sd = sf >= 0 ? H5Dopen2(sf, src_path, H5P_DEFAULT) : -1;
-      if (sd < 0 || H5Dread(sd, memType(o->type), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
-        h5Error(msg, cap, "cannot read", path);
+      hid_t sf = cnt <= K ? H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
+      if (sf < 0) {
+        h5Error(msg, cap, "cannot open", path);
+        rc = -1;
+      } else if (asws_h5ReadColumn(sf, &col, cnt, buf, path, msg, cap) != 0) {
         rc = -1;
       } else {
         hsize_t sdims[kMaxRank], start[kMaxRank] = {0};
         shapeOf(s, o, (hsize_t)cnt, sdims);
-        start[0] = (hsize_t)first;
+        start[0] = (hsize_t)(sh * K);
         hid_t ms = H5Screate_simple(rank, sdims, NULL);
         H5Sselect_hyperslab(sp, H5S_SELECT_SET, start, NULL, sdims, NULL);
         if (H5Dwrite(d, memType(o->type), ms, sp, H5P_DEFAULT, buf) < 0) {
@@ -882,7 +1104,6 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
         }
         H5Sclose(ms);
       }
-      if (sd >= 0) H5Dclose(sd);
       if (sf >= 0) H5Fclose(sf);
     }
     free(buf);
@@ -924,9 +1145,9 @@ static void attachCaseScales(hid_t f, const aswsStudy* s) {
   }
 }
 
-int asws_h5BuildResults(const aswsStudy* s, const aswsRecord* layout, const char* dir,
-                        const aswsProv* prov, const char* pack_path, char* msg, size_t cap) {
-  (void)layout;
+int asws_h5BuildResults(const aswsStudy* s, const char* dir, const aswsProv* prov,
+                        const aswsShardList* shards, const char* pack_path, char* msg,
+                        size_t cap) {
   char path[2100], tmp[2200];
   if (pack_path) {
     snprintf(path, sizeof(path), "%s", pack_path);
@@ -943,6 +1164,7 @@ int asws_h5BuildResults(const aswsStudy* s, const aswsRecord* layout, const char
   if (rc == 0) rc = writeTables(f, s);
   if (rc != 0) h5Error(msg, cap, "cannot write", tmp);
   if (rc == 0 && pack_path) rc = attrStr(f, "packed", "self-contained copy of the run directory's results");
+  if (rc == 0 && pack_path) rc = attrStr(f, "partial", prov->partial ? prov->partial : "");
   // The case axis: a dataset of its own, mapped like the others.
   const aswsOutput* o;
   int n = asws_outputs(s, &o);
@@ -950,12 +1172,12 @@ int asws_h5BuildResults(const aswsStudy* s, const aswsRecord* layout, const char
   caseo.path = "/case";
   caseo.long_name = "case index (dimension scale)";
   if (rc == 0) {
-    rc = writeCaseDataset(f, s, &caseo, "/cases/case_id", dir, prov->shard_cases, prov->nshards, pack_path, msg,
-                          cap);
+    rc = writeCaseDataset(f, s, &caseo, "/cases/case_id", dir, prov->shard_cases, shards,
+                          pack_path, msg, cap);
   }
   for (int i = 0; rc == 0 && i < n; i++) {
-    rc = writeCaseDataset(f, s, &o[i], o[i].path, dir, prov->shard_cases, prov->nshards, pack_path, msg,
-                          cap);
+    rc = writeCaseDataset(f, s, &o[i], o[i].path, dir, prov->shard_cases, shards, pack_path,
+                          msg, cap);
   }
   if (rc == 0) attachCaseScales(f, s);
   if (H5Fclose(f) < 0 && rc == 0) {

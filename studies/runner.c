@@ -35,6 +35,7 @@
 
 #include "h5io.h"
 #include "study.h"
+#include "verify.h"
 
 //------------------------------------------------------------------------------------------------
 // Signals (the only process-wide state: a signal handler can reach nothing else).
@@ -169,11 +170,6 @@ static const char* jstr(const cJSON* j, const char* key) {
   return cJSON_IsString(v) ? v->valuestring : "";
 }
 
-static double jnum(const cJSON* j, const char* key, double dflt) {
-  const cJSON* v = cJSON_GetObjectItemCaseSensitive(j, key);
-  return cJSON_IsNumber(v) ? v->valuedouble : dflt;
-}
-
 //------------------------------------------------------------------------------------------------
 // Run state
 
@@ -207,6 +203,10 @@ typedef struct Run_ {
   Partial* partial;
   int npartial;
   int64_t todo;   // cases to compute in this session
+  // Shards on disk that results.h5 maps (complete or partial, verified or written by this
+  // session; the writer thread adds to it while cases run, unsorted, possibly repeated).
+  int64_t* have;
+  int64_t nhave, caphave;
   // Shared between workers and the writer (under mu).
   pthread_mutex_t mu;
   pthread_cond_t cv_writer, cv_space;
@@ -262,6 +262,18 @@ static int shardExpect(const Run* r, int64_t sh) {
   return e;
 }
 
+static int haveShard(Run* r, int64_t sh) {
+  if (r->nhave == r->caphave) {
+    int64_t nc = r->caphave ? 2 * r->caphave : 64;
+    int64_t* v = realloc(r->have, sizeof(int64_t) * (size_t)nc);
+    if (!v) return -1;
+    r->have = v;
+    r->caphave = nc;
+  }
+  r->have[r->nhave++] = sh;
+  return 0;
+}
+
 //------------------------------------------------------------------------------------------------
 // Progress and status
 
@@ -272,31 +284,6 @@ static void fmtDuration(char* buf, size_t cap, double s) {
   }
   long t = (long)(s + 0.5);
   snprintf(buf, cap, "%02ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-}
-
-// Cases of a shard file filtered by the reach envelope (/cases/reach_filtered = 1); 0 when the
-// shard cannot be read or predates the dataset.
-static int64_t shardFiltered(const char* path, int cnt) {
-  int64_t n = 0;
-  if (cnt <= 0) return 0;
-  uint8_t* v = malloc((size_t)cnt);
-  hid_t f = v ? H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
-  if (f >= 0) {
-    if (H5Lexists(f, "/cases", H5P_DEFAULT) > 0 &&
-        H5Lexists(f, "/cases/reach_filtered", H5P_DEFAULT) > 0) {
-      hid_t d = H5Dopen2(f, "/cases/reach_filtered", H5P_DEFAULT);
-      hid_t sp = d >= 0 ? H5Dget_space(d) : -1;
-      if (sp >= 0 && H5Sget_simple_extent_npoints(sp) == cnt &&
-          H5Dread(d, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) >= 0) {
-        for (int i = 0; i < cnt; i++) n += v[i] != 0;
-      }
-      if (sp >= 0) H5Sclose(sp);
-      if (d >= 0) H5Dclose(d);
-    }
-    H5Fclose(f);
-  }
-  free(v);
-  return n;
 }
 
 static int64_t doneTotal(const Run* r) {
@@ -400,8 +387,8 @@ static int writeShard(Run* r, Shard* sh, int* complete_out) {
     char path[2200], name[64], msg[600] = "";
     asws_shardName(name, sizeof(name), sh->index);
     snprintf(path, sizeof(path), "%s/%s", r->dir, name);
-    if (old && asws_h5ReadShard(r->s, &r->layout, path, sh->first, sh->count, old, msg,
-                                sizeof(msg)) == 0) {
+    if (old && asws_h5ReadShard(r->s, &r->layout, path, sh->index, sh->first, sh->count, old,
+                                msg, sizeof(msg)) == 0) {
       for (int i = 0; i < sh->count; i++) {
         unsigned char* nrow = sh->recs + (size_t)i * B;
         const unsigned char* orow = old + (size_t)i * B;
@@ -420,6 +407,23 @@ static int writeShard(Run* r, Shard* sh, int* complete_out) {
   char msg[1000] = "";
   int rc = asws_h5WriteShard(r->s, &r->layout, r->dir, sh->index, sh->first, sh->count, sh->recs,
                              complete, sh->packed ? &sh->pk : NULL, msg, sizeof(msg));
+  if (rc == 0) {
+    // The record readers verify the shard against (docs/hdf5.md, "Verification").
+    aswsPub pub;
+    memset(&pub, 0, sizeof(pub));
+    pub.shard = sh->index;
+    pub.count = sh->count;
+    pub.complete = complete;
+    for (int i = 0; i < sh->count; i++) {
+      const unsigned char* row = sh->recs + (size_t)i * B;
+      pub.status[row[r->layout.off[ist]] < ASWS_NCASE_STATUS ? row[r->layout.off[ist]]
+                                                             : ASWS_CASE_ERROR]++;
+      if (r->ifilt >= 0 && row[r->layout.off[r->ifilt]]) pub.filtered++;
+    }
+    rc = asws_publish(r->dir, &pub, msg, sizeof(msg));
+    if (rc == 0) rc = haveShard(r, sh->index);
+    if (rc != 0 && !msg[0]) snprintf(msg, sizeof(msg), "out of memory");
+  }
   if (rc != 0) {
     pthread_mutex_lock(&r->mu);
     if (!r->err[0]) snprintf(r->err, sizeof(r->err), "%s", msg);
@@ -642,28 +646,46 @@ static int fail(aswsRunReport* rep, int code, const char* fmt, ...) {
   return code;
 }
 
-static int writeManifest(Run* r, const char* prev_sha) {
+// The manifest (docs/hdf5.md): the run's constants and the columns every shard must have.
+// created: the first session's time when the manifest is rewritten (NULL: a new run).
+static int writeManifest(Run* r, const char* prev_sha, const char* created, const char* why) {
   cJSON* j = cJSON_CreateObject();
-  char now[32], abs_dir[4096] = "", models[4096] = "";
+  char now[32], abs_dir[4096] = "";
   utcNow(now, sizeof(now));
   if (!realpath(r->s->dir, abs_dir)) snprintf(abs_dir, sizeof(abs_dir), "%s", r->s->dir);
   cJSON_AddStringToObject(j, "format", "armsweep-run");
-  cJSON_AddNumberToObject(j, "format_version", 1);
+  cJSON_AddNumberToObject(j, "format_version", 2);
   cJSON_AddStringToObject(j, "study_name", r->s->name);
   cJSON_AddStringToObject(j, "study_sha256", r->s->sha256);
+  cJSON_AddStringToObject(j, "study_canonical_sha256", r->s->canon_sha256);
   cJSON_AddStringToObject(j, "inputs_sha256", r->s->inputs_sha256);
   if (prev_sha) cJSON_AddStringToObject(j, "forced_over_sha256", prev_sha);
   cJSON_AddStringToObject(j, "study_file", r->s->path);
   cJSON_AddStringToObject(j, "study_dir", abs_dir);
-  (void)models;
   cJSON_AddNumberToObject(j, "n_cases", (double)r->s->ncases);
   cJSON_AddNumberToObject(j, "shard_cases", (double)r->K);
   cJSON_AddNumberToObject(j, "n_shards", (double)r->nshards);
   cJSON_AddNumberToObject(j, "record_bytes", (double)r->layout.bytes);
-  cJSON_AddStringToObject(j, "created_utc", now);
+  cJSON_AddStringToObject(j, "created_utc", created && created[0] ? created : now);
+  if (created) cJSON_AddStringToObject(j, "rewritten_utc", now);
+  if (why) cJSON_AddStringToObject(j, "rewritten_because", why);
   cJSON_AddStringToObject(j, "armsweep_version", asw_version());
   cJSON_AddStringToObject(j, "git_rev", asw_gitrev());
   cJSON_AddStringToObject(j, "build_arith", asw_buildArith());
+  cJSON_AddStringToObject(j, "published", "published.jsonl");
+  aswsColumns cols;
+  asws_studyColumns(r->s, &cols);
+  cJSON* arr = cJSON_AddArrayToObject(j, "outputs");
+  for (int i = 0; i < cols.n; i++) {
+    cJSON* c = cJSON_CreateObject();
+    cJSON_AddStringToObject(c, "path", cols.c[i].path);
+    cJSON_AddStringToObject(c, "type", asws_typeName(cols.c[i].type));
+    cJSON* inner = cJSON_AddArrayToObject(c, "inner");
+    for (int k = 1; k < cols.c[i].rank; k++) {
+      cJSON_AddItemToArray(inner, cJSON_CreateNumber((double)cols.c[i].inner[k - 1]));
+    }
+    cJSON_AddItemToArray(arr, c);
+  }
   char* txt = cJSON_Print(j);
   cJSON_Delete(j);
   if (!txt) return -1;
@@ -691,67 +713,126 @@ static int dirEmpty(const char* dir) {
   return empty;
 }
 
-// Scan the published shards: counts, pending shards, partial shards (their finished cases).
-static int scanShards(Run* r, aswsRunReport* rep) {
-  r->pend = malloc(sizeof(int64_t) * (size_t)(r->nshards > 0 ? r->nshards : 1));
-  uint8_t* st = malloc((size_t)r->K);
-  unsigned char* recs = NULL;
-  if (!r->pend || !st) return fail(rep, 4, "out of memory");
+// Delete the .tmp files of a killed writer (never trusted).
+static void removeTmp(const char* dir) {
+  char sdir[1100];
+  snprintf(sdir, sizeof(sdir), "%s/shards", dir);
+  DIR* d = opendir(sdir);
+  if (!d) return;
+  struct dirent* e;
+  while ((e = readdir(d)) != NULL) {
+    size_t n = strlen(e->d_name);
+    if (n > 4 && strcmp(e->d_name + n - 4, ".tmp") == 0 && strncmp(e->d_name, "shard_", 6) == 0) {
+      char p[2200];
+      snprintf(p, sizeof(p), "%s/%s", sdir, e->d_name);
+      remove(p);
+    }
+  }
+  closedir(d);
+}
+
+// A partial shard: keep the finished cases whose CRC verifies.
+static int keepPartial(Run* r, const aswsShardState* st, aswsRunReport* rep) {
   const size_t B = r->layout.bytes;
   const int ist = asws_outputIndex(r->s, "/cases/status");
   const int icrc = asws_outputIndex(r->s, "/cases/crc32");
-  for (int64_t sh = 0; sh < r->nshards; sh++) {
-    char name[64], path[2200];
-    asws_shardName(name, sizeof(name), sh);
-    snprintf(path, sizeof(path), "%s/%s", r->dir, name);
-    char tmp[2300];
-    snprintf(tmp, sizeof(tmp), "%s.tmp", path);
-    remove(tmp);  // an unfinished write of a killed run: never trusted
-    int cnt = shardCount(r, sh), complete = 0;
-    char msg[600] = "";
-    if (access(path, F_OK) != 0) {
-      if (sh * r->K < r->N) r->pend[r->npend++] = sh;
-      continue;
+  unsigned char* recs = malloc((size_t)st->count * B);
+  Partial* np = realloc(r->partial, sizeof(Partial) * (size_t)(r->npartial + 1));
+  if (!recs || !np) {
+    free(recs);
+    return fail(rep, 4, "out of memory");
+  }
+  r->partial = np;
+  Partial* p = &r->partial[r->npartial++];
+  p->shard = st->index;
+  p->done = calloc((size_t)st->count, 1);
+  if (!p->done) {
+    free(recs);
+    return fail(rep, 4, "out of memory");
+  }
+  char path[2200], name[64], msg[600] = "";
+  asws_shardName(name, sizeof(name), st->index);
+  snprintf(path, sizeof(path), "%s/%s", r->dir, name);
+  if (asws_h5ReadShard(r->s, &r->layout, path, st->index, st->index * r->K, (int)st->count, recs,
+                       msg, sizeof(msg)) == 0) {
+    for (int64_t i = 0; i < st->count; i++) {
+      const unsigned char* row = recs + (size_t)i * B;
+      uint8_t status = row[r->layout.off[ist]];
+      uint32_t crc = *(const uint32_t*)(row + r->layout.off[icrc]);
+      if (status > 0 && asws_recordCrc(r->s, &r->layout, row) == crc) {
+        p->done[i] = 1;
+        r->count[status < ASWS_NCASE_STATUS ? status : ASWS_CASE_ERROR]++;
+        if (r->ifilt >= 0 && row[r->layout.off[r->ifilt]]) r->filtered++;
+      }
     }
-    if (asws_h5ShardStatus(path, cnt, st, &complete, NULL, 0, msg, sizeof(msg)) != 0) {
-      // Unreadable: keep it aside and recompute.
+  } else {
+    fprintf(stderr, "armsweep: %s: recomputing its cases\n", msg);
+  }
+  free(recs);
+  return 0;
+}
+
+// Take over a shard found on disk, or set it aside. *pending: recompute (some of) its cases.
+static int takeShard(Run* r, aswsShardState* st, int* pending, aswsRunReport* rep) {
+  char path[2200], name[64], msg[600] = "";
+  asws_shardName(name, sizeof(name), st->index);
+  snprintf(path, sizeof(path), "%s/%s", r->dir, name);
+  if (st->state == ASWS_SH_UNRECORDED) {
+    // Published but never recorded (the writer was killed in between): asws_checkRun has
+    // checked all of it (every case's CRC-32) against the run's columns; record it now.
+    if (asws_publish(r->dir, &st->pub, msg, sizeof(msg)) != 0) return fail(rep, 2, "%s", msg);
+    st->state = st->pub.complete ? ASWS_SH_COMPLETE : ASWS_SH_PARTIAL;
+  }
+  switch (st->state) {
+    case ASWS_SH_COMPLETE:
+      for (int i = 0; i < ASWS_NCASE_STATUS; i++) r->count[i] += i ? st->pub.status[i] : 0;
+      r->filtered += st->pub.filtered;
+      *pending = 0;
+      return haveShard(r, st->index) == 0 ? 0 : fail(rep, 4, "out of memory");
+    case ASWS_SH_PARTIAL:
+      if (haveShard(r, st->index) != 0) return fail(rep, 4, "out of memory");
+      return keepPartial(r, st, rep);
+    case ASWS_SH_DELETED:
+      fprintf(stderr, "armsweep: %s was %s: recomputing its cases\n", name, st->why);
+      return 0;
+    default: {
+      // Damaged: keep it aside and recompute.
       char bad[2300];
       snprintf(bad, sizeof(bad), "%s.bad", path);
       rename(path, bad);
-      fprintf(stderr, "armsweep: %s: recomputing its cases (kept as %s)\n", msg, bad);
-      if (sh * r->K < r->N) r->pend[r->npend++] = sh;
-      continue;
+      fprintf(stderr, "armsweep: %s: %s: recomputing its cases (kept as %s)\n", name, st->why,
+              bad);
+      return 0;
     }
-    if (complete) {
-      for (int i = 0; i < cnt; i++) r->count[st[i] < ASWS_NCASE_STATUS ? st[i] : ASWS_CASE_ERROR]++;
-      r->filtered += shardFiltered(path, cnt);
-      continue;
-    }
-    // Partial shard: keep the finished cases whose CRC verifies.
-    if (!recs) recs = malloc((size_t)r->K * B);
-    Partial* np = realloc(r->partial, sizeof(Partial) * (size_t)(r->npartial + 1));
-    if (!recs || !np) return fail(rep, 4, "out of memory");
-    r->partial = np;
-    Partial* p = &r->partial[r->npartial++];
-    p->shard = sh;
-    p->done = calloc((size_t)cnt, 1);
-    if (!p->done) return fail(rep, 4, "out of memory");
-    if (asws_h5ReadShard(r->s, &r->layout, path, sh * r->K, cnt, recs, msg, sizeof(msg)) == 0) {
-      for (int i = 0; i < cnt; i++) {
-        const unsigned char* row = recs + (size_t)i * B;
-        uint8_t status = row[r->layout.off[ist]];
-        uint32_t crc = *(const uint32_t*)(row + r->layout.off[icrc]);
-        if (status > 0 && asws_recordCrc(r->s, &r->layout, row) == crc) {
-          p->done[i] = 1;
-          r->count[status < ASWS_NCASE_STATUS ? status : ASWS_CASE_ERROR]++;
-          if (r->ifilt >= 0 && row[r->layout.off[r->ifilt]]) r->filtered++;
-        }
-      }
-    }
-    if (sh * r->K < r->N) r->pend[r->npend++] = sh;
   }
-  free(st);
-  free(recs);
+}
+
+// Scan the run directory: every shard on disk or recorded is verified against its record
+// (asws_checkRun) and taken over or set aside; the pending shards are those of this session's
+// cases ([0, N)) not complete. The cost is in the files present and the shards of [0, N): a
+// session of --limit 2 touches one shard whatever the study's size.
+static int scanShards(Run* r, aswsRunReport* rep) {
+  removeTmp(r->dir);
+  aswsRunCheck rc;
+  char msg[1000];
+  if (asws_checkRun(r->dir, -1, &rc, msg, sizeof(msg)) != 0) return fail(rep, 2, "%s", msg);
+  const int64_t nlim = r->N > 0 ? (r->N + r->K - 1) / r->K : 0;
+  r->pend = malloc(sizeof(int64_t) * (size_t)(nlim > 0 ? nlim : 1));
+  if (!r->pend) {
+    asws_freeRunCheck(&rc);
+    return fail(rep, 4, "out of memory");
+  }
+  int code = 0;
+  int64_t j = 0;
+  for (int64_t sh = 0; code == 0 && (sh < nlim || j < rc.n); sh++) {
+    if (sh >= nlim) sh = rc.st[j].index;  // shards beyond this session's cases: taken over only
+    aswsShardState* st = j < rc.n && rc.st[j].index == sh ? &rc.st[j++] : NULL;
+    int pending = sh < nlim;
+    if (st) code = takeShard(r, st, &pending, rep);
+    if (pending && sh < nlim) r->pend[r->npend++] = sh;
+  }
+  asws_freeRunCheck(&rc);
+  if (code != 0) return code;
   for (int64_t i = 0; i < r->npend; i++) r->todo += shardExpect(r, r->pend[i]);
   return 0;
 }
@@ -790,6 +871,11 @@ static void sessionLine(Run* r, const char* state, int code) {
   free(txt);
 }
 
+static int cmpI64(const void* a, const void* b) {
+  int64_t x = *(const int64_t*)a, y = *(const int64_t*)b;
+  return x < y ? -1 : x > y;
+}
+
 static int buildIndex(Run* r, const char* state, char* msg, size_t cap) {
   aswsProv p;
   memset(&p, 0, sizeof(p));
@@ -810,13 +896,33 @@ static int buildIndex(Run* r, const char* state, char* msg, size_t cap) {
   snprintf(spath, sizeof(spath), "%s/sessions.jsonl", r->dir);
   char* sessions = readText(spath, NULL);
   p.sessions = sessions;
-  int rc = asws_h5BuildResults(r->s, &r->layout, r->dir, &p, NULL, msg, cap);
+  // The shards that exist, once each, ascending: results.h5 maps these and no others.
+  int64_t n = 0;
+  if (r->nhave) qsort(r->have, (size_t)r->nhave, sizeof(int64_t), cmpI64);
+  for (int64_t i = 0; i < r->nhave; i++) {
+    if (n == 0 || r->have[n - 1] != r->have[i]) r->have[n++] = r->have[i];
+  }
+  r->nhave = n;
+  int64_t* cnt = malloc(sizeof(int64_t) * (size_t)(n + 1));
+  int rc = cnt ? 0 : -1;
+  if (!cnt) snprintf(msg, cap, "out of memory building the results index");
+  for (int64_t i = 0; cnt && i < n; i++) cnt[i] = shardCount(r, r->have[i]);
+  aswsShardList sl = {n, r->have, cnt};
+  if (rc == 0) rc = asws_h5BuildResults(r->s, r->dir, &p, &sl, NULL, msg, cap);
+  if (rc == 0) {
+    aswsPub pub;
+    memset(&pub, 0, sizeof(pub));
+    pub.shard = -1;
+    rc = asws_publish(r->dir, &pub, msg, cap);
+  }
+  free(cnt);
   free(sessions);
   return rc;
 }
 
 static void freeRun(Run* r) {
   free(r->pend);
+  free(r->have);
   for (int i = 0; i < r->npartial; i++) free(r->partial[i].done);
   free(r->partial);
   for (Shard* lists[3] = {r->open, r->ready, r->pool}, **l = lists; l < lists + 3; l++) {
@@ -845,29 +951,147 @@ static int makeDirs(const char* path) {
   return 0;
 }
 
-// Open (create or resume) the run directory. Returns 0 or an exit code.
-static int openRunDir(Run* r, aswsRunReport* rep, int* lockfd) {
-  const aswsRunOptions* o = r->o;
-  snprintf(r->dir, sizeof(r->dir), "%s", o->out_dir);
-  if (makeDirs(r->dir) != 0) {
-    return fail(rep, 2, "cannot create the output directory '%s': %s", r->dir, strerror(errno));
-  }
+// Take the run directory's lock and say who holds it (pid, host, start) for readers.
+static int lockRunDir(Run* r, aswsRunReport* rep, int* lockfd) {
   char lpath[1100];
   snprintf(lpath, sizeof(lpath), "%s/.lock", r->dir);
   *lockfd = open(lpath, O_RDWR | O_CREAT, 0644);
   if (*lockfd < 0) {
     return fail(rep, 2, "cannot write into '%s': %s", r->dir, strerror(errno));
   }
-  if (flock(*lockfd, LOCK_EX | LOCK_NB) != 0) {
-    return fail(rep, 2, "'%s' is in use by another armsweep run", r->dir);
-  }
-  char mpath[1100];
-  snprintf(mpath, sizeof(mpath), "%s/manifest.json", r->dir);
-  cJSON* m = readJson(mpath);
-  if (!m) {
-    if (access(mpath, F_OK) == 0) {
-      return fail(rep, 2, "'%s' is unreadable or not an armsweep manifest", mpath);
+  // Readers probe the lock with a shared flock for a moment (asws_runLockHeld): retry briefly
+  // so that a probe never keeps a run from starting.
+  int locked = 0;
+  for (int i = 0; i < 50 && !locked; i++) {
+    if (flock(*lockfd, LOCK_EX | LOCK_NB) == 0) {
+      locked = 1;
+    } else if (errno != EWOULDBLOCK) {
+      break;
+    } else {
+      struct timespec ts = {0, 10 * 1000000L};
+      nanosleep(&ts, NULL);
     }
+  }
+  if (!locked) {
+    char owner[300] = "";
+    ssize_t n = pread(*lockfd, owner, sizeof(owner) - 1, 0);
+    owner[n > 0 ? n : 0] = '\0';
+    char* nl = strchr(owner, '\n');
+    if (nl) *nl = '\0';
+    return fail(rep, 2, "'%s' is in use by another armsweep run%s%s%s", r->dir,
+                owner[0] ? " (" : "", owner, owner[0] ? ")" : "");
+  }
+  char host[256] = "", line[512];
+  gethostname(host, sizeof(host) - 1);
+  int w = snprintf(line, sizeof(line), "armsweep pid %ld on %s since %s\n", (long)getpid(), host,
+                   r->started);
+  if (w > 0 && ftruncate(*lockfd, 0) == 0) {
+    ssize_t wr = pwrite(*lockfd, line, (size_t)w, 0);
+    (void)wr;
+  }
+  return 0;
+}
+
+// Shard size of a run from its shards (the manifest is gone): a shard i > 0 starts at i * K;
+// shard 0 alone holds K cases, or all of them. 0 when no shard tells.
+static int64_t shardSizeFromShards(const char* dir, int64_t ncases) {
+  int64_t n = 0, ntmp = 0, k = 0;
+  int64_t* ix = asws_listShards(dir, INT64_MAX, &n, &ntmp);
+  for (int64_t i = 0; i < n && k <= 0; i++) {
+    char name[64], path[2200];
+    asws_shardName(name, sizeof(name), ix[i]);
+    snprintf(path, sizeof(path), "%s/%s", dir, name);
+    int64_t a[3];
+    if (asws_h5ShardAttrs(path, a, NULL, 0) != 0) continue;
+    if (a[0] > 0 && a[1] > 0 && a[1] % a[0] == 0) k = a[1] / a[0];
+    if (a[0] == 0 && a[2] > 0) k = a[2] < ncases ? a[2] : ncases;
+  }
+  free(ix);
+  return k;
+}
+
+// manifest.json is gone but study.yaml remains: rebuild the manifest for this study if every
+// shard on disk belongs to it (its attributes name this study's canonical hash and inputs, and
+// its columns have this study's types and shapes); the scan then checks each case's CRC-32 and
+// records the shards.
+static int rebuildManifest(Run* r, aswsRunReport* rep) {
+  int64_t n = 0, ntmp = 0;
+  int64_t* ix = asws_listShards(r->dir, INT64_MAX, &n, &ntmp);
+  r->K = n > 0 ? shardSizeFromShards(r->dir, r->s->ncases) : 0;
+  if (n > 0 && !(r->K >= 1 && r->K <= 1000000)) {
+    free(ix);
+    return fail(rep, 1,
+                "'%s': manifest.json is missing and the shard size cannot be told from the "
+                "shards: the run cannot be continued there (choose a new output directory)",
+                r->dir);
+  }
+  if (n == 0) r->K = 0;  // nothing computed yet: a new run's shard size
+  r->nshards = r->K > 0 ? (r->s->ncases + r->K - 1) / r->K : 0;
+  aswsColumns cols;
+  asws_studyColumns(r->s, &cols);
+  for (int64_t i = 0; i < n; i++) {
+    char name[64], path[2200], msg[700] = "", inputs[80] = "";
+    asws_shardName(name, sizeof(name), ix[i]);
+    snprintf(path, sizeof(path), "%s/%s", r->dir, name);
+    int64_t a[3], cnt = r->s->ncases - ix[i] * r->K < r->K ? r->s->ncases - ix[i] * r->K : r->K;
+    aswsShardInfo info;
+    int ok = ix[i] < r->nshards && asws_h5ShardAttrs(path, a, inputs, sizeof(inputs)) == 0 &&
+             asws_h5CheckShard(path, &cols, ix[i], ix[i] * r->K, cnt, r->s->canon_sha256,
+                               r->s->sha256, ASWS_CHECK_SHAPES, &info, msg, sizeof(msg)) == 0;
+    if (ok && strcmp(inputs, r->s->inputs_sha256) != 0) {
+      snprintf(msg, sizeof(msg), "its model or CSV inputs differ from this study's");
+      ok = 0;
+    }
+    if (!ok) {
+      free(ix);
+      return fail(rep, 1,
+                  "'%s': manifest.json is missing, and %s does not belong to this study (%s): "
+                  "the manifest is not rebuilt; give the study this run was made with, or "
+                  "choose a new output directory",
+                  r->dir, name, msg[0] ? msg : "not a shard of this run");
+    }
+  }
+  free(ix);
+  if (r->K == 0) return -1;  // no shard: start as a new run
+  if (writeManifest(r, NULL, NULL, "manifest.json was missing: rebuilt from the study and the "
+                                   "shards") != 0) {
+    return fail(rep, 2, "cannot write the manifest into '%s': %s", r->dir, strerror(errno));
+  }
+  snprintf(rep->warn, sizeof(rep->warn),
+           "'%.300s/manifest.json' was missing: rebuilt from this study and the %lld shard%s "
+           "on disk, each checked against it",
+           r->dir, (long long)n, n == 1 ? "" : "s");
+  return 0;
+}
+
+static int sameColumns(const aswsColumns* a, const aswsColumns* b) {
+  if (a->n != b->n) return 0;
+  for (int i = 0; i < a->n; i++) {
+    const aswsColumn *x = &a->c[i], *y = &b->c[i];
+    if (strcmp(x->path, y->path) != 0 || x->type != y->type || x->rank != y->rank) return 0;
+    for (int k = 1; k < x->rank; k++) {
+      if (x->inner[k - 1] != y->inner[k - 1]) return 0;
+    }
+  }
+  return 1;
+}
+
+// Open (create or resume) the run directory. Returns 0, -1 for a new run, or an exit code.
+static int openRunDir(Run* r, aswsRunReport* rep, int* lockfd) {
+  const aswsRunOptions* o = r->o;
+  snprintf(r->dir, sizeof(r->dir), "%s", o->out_dir);
+  if (makeDirs(r->dir) != 0) {
+    return fail(rep, 2, "cannot create the output directory '%s': %s", r->dir, strerror(errno));
+  }
+  int lrc = lockRunDir(r, rep, lockfd);
+  if (lrc != 0) return lrc;
+  aswsManifest m;
+  char mmsg[700];
+  int mr = asws_readManifest(r->dir, &m, mmsg, sizeof(mmsg));
+  if (mr == ASWS_MANIFEST_MISSING) {
+    char ypath[1100];
+    snprintf(ypath, sizeof(ypath), "%s/study.yaml", r->dir);
+    if (access(ypath, F_OK) == 0) return rebuildManifest(r, rep);
     if (dirEmpty(r->dir) != 1) {
       return fail(rep, 1,
                   "'%s' is not empty and holds no armsweep run (manifest.json); choose a new "
@@ -877,42 +1101,53 @@ static int openRunDir(Run* r, aswsRunReport* rep, int* lockfd) {
     if (o->resume_only) return fail(rep, 1, "'%s' holds no run to resume", r->dir);
     return -1;  // new run
   }
-  // Resume: the same study, or --force.
-  const char* sha = jstr(m, "study_sha256");
-  const char* ish = jstr(m, "inputs_sha256");
-  int64_t n = (int64_t)jnum(m, "n_cases", -1);
-  r->K = (int64_t)jnum(m, "shard_cases", 0);
-  size_t rb = (size_t)jnum(m, "record_bytes", 0);
-  int changed = strcmp(sha, r->s->sha256) != 0 || strcmp(ish, r->s->inputs_sha256) != 0;
-  char old[80];
-  snprintf(old, sizeof(old), "%s", sha);
+  if (mr != ASWS_MANIFEST_OK) {
+    return fail(rep, 1,
+                "%s; '%s' is not a usable run directory (remove the damaged manifest.json to "
+                "have it rebuilt from study.yaml and the shards, or choose a new output "
+                "directory)",
+                mmsg, r->dir);
+  }
+  // Resume: the same study (its canonical form: comments and layout may differ), or --force.
+  const int text_changed = strcmp(m.study_sha256, r->s->sha256) != 0;
+  const int same_study = m.format_version >= 2 ? strcmp(m.canon_sha256, r->s->canon_sha256) == 0
+                                               : !text_changed;
+  const int changed = !same_study || strcmp(m.inputs_sha256, r->s->inputs_sha256) != 0;
+  r->K = m.shard_cases;
   // Another build may round differently (another revision, or the same one built with other
   // arithmetic): the cases of the two sessions then agree to rounding, not bit for bit.
-  const char *rev = jstr(m, "git_rev"), *arith = jstr(m, "build_arith");
-  if (strcmp(rev, asw_gitrev()) != 0 || strcmp(arith, asw_buildArith()) != 0) {
+  if (strcmp(m.git_rev, asw_gitrev()) != 0 || strcmp(m.build_arith, asw_buildArith()) != 0) {
     snprintf(rep->warn, sizeof(rep->warn),
              "this run was started by armsweep git %s (arithmetic: %s) and continued by git %s "
              "(%s): the cases of the two builds agree to rounding, not bit for bit "
              "(sessions.jsonl records which session computed what)",
-             rev[0] ? rev : "unknown", arith[0] ? arith : "not recorded", asw_gitrev(),
-             asw_buildArith());
+             m.git_rev[0] ? m.git_rev : "unknown", m.build_arith[0] ? m.build_arith : "not recorded",
+             asw_gitrev(), asw_buildArith());
   }
-  cJSON_Delete(m);
   if (changed && !o->force) {
     return fail(rep, 1,
                 "'%s' holds a run of another version of this study or its inputs (study sha256 "
                 "%.12s..., this one %.12s...); refusing to mix them: use --force to continue it "
                 "anyway, or choose a new output directory",
-                r->dir, old, r->s->sha256);
+                r->dir, m.study_sha256, r->s->sha256);
   }
-  if (n != r->s->ncases || r->K <= 0 || rb != r->layout.bytes) {
+  aswsColumns cols;
+  asws_studyColumns(r->s, &cols);
+  if (m.ncases != r->s->ncases || m.record_bytes != (int64_t)r->layout.bytes ||
+      (m.format_version >= 2 && !sameColumns(&m.cols, &cols))) {
     return fail(rep, 1,
                 "'%s' holds a run of %lld cases with another layout; this study has %lld "
                 "cases: it cannot be continued there (choose a new output directory)",
-                r->dir, (long long)n, (long long)r->s->ncases);
+                r->dir, (long long)m.ncases, (long long)r->s->ncases);
   }
-  r->nshards = (r->s->ncases + r->K - 1) / r->K;
-  if (changed && writeManifest(r, old) != 0) {
+  r->nshards = m.nshards;
+  // Rewritten when forced, when only comments or layout of the study changed (the run's
+  // study.yaml follows the text), or to add the columns of a manifest written before them.
+  const char* why = changed ? "continued with --force"
+                    : text_changed ? "the study's text changed, not its content"
+                    : m.format_version < 2 ? "columns and publication records added"
+                                           : NULL;
+  if (why && writeManifest(r, changed ? m.study_sha256 : NULL, m.created_utc, why) != 0) {
     return fail(rep, 2, "cannot rewrite the manifest in '%s': %s", r->dir, strerror(errno));
   }
   return 0;
@@ -947,7 +1182,7 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep) {
                                                    : autoShardCases(s, r.layout.bytes));
     if (r.K > s->ncases && s->ncases > 0) r.K = s->ncases;
     r.nshards = (s->ncases + r.K - 1) / r.K;
-    if (writeManifest(&r, NULL) != 0) {
+    if (writeManifest(&r, NULL, NULL, NULL) != 0) {
       rc = fail(rep, 2, "cannot write the manifest into '%s': %s", r.dir, strerror(errno));
     } else {
       rc = 0;
@@ -1046,178 +1281,4 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep) {
   close(lockfd);
   g_stop = 0;
   return code;
-}
-
-//------------------------------------------------------------------------------------------------
-// Reading a run directory
-
-aswStatus asws_loadRunStudy(aswsStudy* s, const char* out_dir, const char* models_dir,
-                            aswError* err) {
-  char mpath[1100], ypath[1100];
-  snprintf(mpath, sizeof(mpath), "%s/manifest.json", out_dir);
-  snprintf(ypath, sizeof(ypath), "%s/study.yaml", out_dir);
-  memset(s, 0, sizeof(*s));
-  cJSON* m = readJson(mpath);
-  size_t len = 0;
-  char* text = m ? readText(ypath, &len) : NULL;
-  if (!m || !text) {
-    if (err) {
-      memset(err, 0, sizeof(*err));
-      err->code = ASW_ERR_IO;
-      int w = snprintf(err->msg, sizeof(err->msg), "%.300s: error: no armsweep run here (cannot read %.400s)",
-                       out_dir, m ? ypath : mpath);
-      if (w < 0) err->msg[0] = '\0';
-    }
-    cJSON_Delete(m);
-    free(text);
-    return ASW_ERR_IO;
-  }
-  aswStatus st = asws_loadStudyString(s, text, len, ypath, jstr(m, "study_dir"), models_dir, err);
-  if (st == ASW_OK) snprintf(s->path, sizeof(s->path), "%s", jstr(m, "study_file"));
-  cJSON_Delete(m);
-  free(text);
-  return st;
-}
-
-int asws_info(const char* out_dir, int verify, FILE* out) {
-  asws_h5Quiet();
-  char mpath[1100];
-  snprintf(mpath, sizeof(mpath), "%s/manifest.json", out_dir);
-  cJSON* m = readJson(mpath);
-  if (!m) {
-    fprintf(stderr, "armsweep: '%s' holds no armsweep run (cannot read %s)\n", out_dir, mpath);
-    return 2;
-  }
-  int64_t N = (int64_t)jnum(m, "n_cases", 0), K = (int64_t)jnum(m, "shard_cases", 1);
-  int64_t nsh = K > 0 ? (N + K - 1) / K : 0;
-  fprintf(out, "run:      %s\nstudy:    %s (%s)\nsha256:   %s\ncreated:  %s (armsweep %s, git %s)\n",
-          out_dir, jstr(m, "study_name"), jstr(m, "study_file"), jstr(m, "study_sha256"),
-          jstr(m, "created_utc"), jstr(m, "armsweep_version"), jstr(m, "git_rev"));
-  fprintf(out, "cases:    %lld in %lld shards of %lld\n", (long long)N, (long long)nsh,
-          (long long)K);
-  int64_t count[ASWS_NCASE_STATUS] = {0};
-  int64_t complete = 0, partial = 0, missing = 0, tmp = 0, bad = 0, crcbad = 0, filtered = 0;
-  uint8_t* st = malloc((size_t)(K > 0 ? K : 1));
-  aswsStudy s;
-  aswsRecord lay;
-  unsigned char* recs = NULL;
-  int have_study = 0;
-  if (verify) {
-    aswError err;
-    char models[2048];
-    const char* env = getenv("ARMSWEEP_MODELS");
-    snprintf(models, sizeof(models), "%s", env && *env ? env : "engine/models");
-    if (asws_loadRunStudy(&s, out_dir, models, &err) == ASW_OK && asws_recordInit(&lay, &s) == ASW_OK) {
-      have_study = 1;
-      recs = malloc((size_t)K * lay.bytes);
-    } else {
-      fprintf(stderr, "armsweep: --verify needs the study and its model:\n%s\n", err.msg);
-    }
-  }
-  for (int64_t sh = 0; st && sh < nsh; sh++) {
-    char name[64], path[2200], tpath[2300];
-    asws_shardName(name, sizeof(name), sh);
-    snprintf(path, sizeof(path), "%s/%s", out_dir, name);
-    snprintf(tpath, sizeof(tpath), "%s.tmp", path);
-    if (access(tpath, F_OK) == 0) tmp++;
-    int cnt = (int)(N - sh * K < K ? N - sh * K : K), c = 0;
-    char msg[600] = "";
-    if (access(path, F_OK) != 0) {
-      missing++;
-      continue;
-    }
-    if (asws_h5ShardStatus(path, cnt, st, &c, NULL, 0, msg, sizeof(msg)) != 0) {
-      bad++;
-      fprintf(out, "unreadable: %s\n", msg);
-      continue;
-    }
-    if (c) complete++;
-    else partial++;
-    for (int i = 0; i < cnt; i++) count[st[i] < ASWS_NCASE_STATUS ? st[i] : ASWS_CASE_ERROR]++;
-    filtered += shardFiltered(path, cnt);
-    if (have_study && recs &&
-        asws_h5ReadShard(&s, &lay, path, sh * K, cnt, recs, msg, sizeof(msg)) == 0) {
-      int icrc = asws_outputIndex(&s, "/cases/crc32"), ist = asws_outputIndex(&s, "/cases/status");
-      for (int i = 0; i < cnt; i++) {
-        const unsigned char* row = recs + (size_t)i * lay.bytes;
-        if (row[lay.off[ist]] == 0) continue;
-        if (asws_recordCrc(&s, &lay, row) != *(const uint32_t*)(row + lay.off[icrc])) crcbad++;
-      }
-    }
-  }
-  free(st);
-  free(recs);
-  if (have_study) {
-    asws_recordFree(&lay);
-    asws_freeStudy(&s);
-  }
-  int64_t done = 0;
-  for (int i = 1; i < ASWS_NCASE_STATUS; i++) done += count[i];
-  fprintf(out, "shards:   %lld complete, %lld partial, %lld not written", (long long)complete,
-          (long long)partial, (long long)missing);
-  if (tmp) fprintf(out, ", %lld unfinished .tmp (ignored)", (long long)tmp);
-  if (bad) fprintf(out, ", %lld unreadable", (long long)bad);
-  fprintf(out, "\ndone:     %lld of %lld cases (%.1f%%)%s\n", (long long)done, (long long)N,
-          N ? 100.0 * done / N : 100.0, done == N ? ", complete" : ", incomplete: resume with "
-                                                                 "'armsweep run --resume DIR'");
-  for (int i = 1; i < ASWS_NCASE_STATUS; i++) {
-    if (count[i]) fprintf(out, "  %-22s %lld\n", asws_caseStatusName(i), (long long)count[i]);
-  }
-  if (filtered) {
-    fprintf(out, "  %-22s %lld (not run: the knob path leaves the reach envelope)\n",
-            "filtered by reach", (long long)filtered);
-  }
-  char spath[1100];
-  snprintf(spath, sizeof(spath), "%s/run_status.json", out_dir);
-  cJSON* rs = readJson(spath);
-  if (rs) {
-    fprintf(out, "last run: %s, %s\n", jstr(rs, "state"), jstr(rs, "updated_utc"));
-    cJSON_Delete(rs);
-  }
-  if (verify && have_study) {
-    fprintf(out, "verify:   %s (%lld case%s with a bad CRC-32)\n", crcbad ? "FAILED" : "ok",
-            (long long)crcbad, crcbad == 1 ? "" : "s");
-  }
-  snprintf(spath, sizeof(spath), "%s/results.h5", out_dir);
-  fprintf(out, "results:  %s%s\n", spath, access(spath, R_OK) == 0 ? "" : " (missing)");
-  cJSON_Delete(m);
-  if (bad || (verify && crcbad)) return 2;
-  return 0;
-}
-
-int asws_pack(const char* out_dir, const char* file, FILE* msgout) {
-  asws_h5Quiet();
-  aswsStudy s;
-  aswError err;
-  char models[2048];
-  const char* env = getenv("ARMSWEEP_MODELS");
-  snprintf(models, sizeof(models), "%s", env && *env ? env : "engine/models");
-  if (asws_loadRunStudy(&s, out_dir, models, &err) != ASW_OK) {
-    fprintf(msgout, "%s\n", err.msg);
-    return err.code == ASW_ERR_IO ? 2 : 1;
-  }
-  char mpath[1100];
-  snprintf(mpath, sizeof(mpath), "%s/manifest.json", out_dir);
-  cJSON* m = readJson(mpath);
-  aswsRecord lay;
-  asws_recordInit(&lay, &s);
-  aswsProv p;
-  memset(&p, 0, sizeof(p));
-  p.shard_cases = (int64_t)jnum(m, "shard_cases", 1);
-  p.nshards = (s.ncases + p.shard_cases - 1) / p.shard_cases;
-  p.state = "packed";
-  snprintf(p.started_utc, sizeof(p.started_utc), "%s", jstr(m, "created_utc"));
-  utcNow(p.finished_utc, sizeof(p.finished_utc));
-  char spath[1100];
-  snprintf(spath, sizeof(spath), "%s/sessions.jsonl", out_dir);
-  char* sessions = readText(spath, NULL);
-  p.sessions = sessions;
-  char msg[1000] = "";
-  int rc = asws_h5BuildResults(&s, &lay, out_dir, &p, file, msg, sizeof(msg));
-  if (rc != 0) fprintf(msgout, "armsweep: %s\n", msg);
-  free(sessions);
-  cJSON_Delete(m);
-  asws_recordFree(&lay);
-  asws_freeStudy(&s);
-  return rc == 0 ? 0 : 2;
 }

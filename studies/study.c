@@ -222,6 +222,12 @@ static const ysKey kGeometryKeys[] = {
     {.name = "mesh_units", .type = YS_ENUM, .values = kMeshUnitValues},
     {0}};
 
+static const ysKey kRunLimitKeys[] = {
+    {.name = "time_h", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX, .min = 0, .max = 1e6,
+     .unit = "h"},
+    {.name = "disk_GB", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX, .min = 0, .max = 1e9},
+    {0}};
+
 static const ysKey kRootKeys[] = {
     {.name = "study", .type = YS_STRING, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1,
      .max = 63},
@@ -236,6 +242,7 @@ static const ysKey kRootKeys[] = {
     {.name = "sampling", .type = YS_MAP, .keys = kSamplingKeys},
     {.name = "store", .type = YS_MAP, .keys = kStoreKeys},
     {.name = "geometry", .type = YS_MAP, .keys = kGeometryKeys},
+    {.name = "run_limits", .type = YS_MAP, .keys = kRunLimitKeys},
     {0}};
 static const ysKey kRootSchema = {.name = "study", .type = YS_MAP, .keys = kRootKeys};
 
@@ -441,8 +448,17 @@ static void modelPath(char* out, size_t cap, const Loader* L, const char* name) 
   }
 }
 
+// Remember an input file (pack refuses to write over it).
+static void noteInput(aswsStudy* s, const char* path) {
+  char** v = realloc(s->inputs, sizeof(char*) * (size_t)(s->ninputs + 1));
+  if (!v) return;
+  s->inputs = v;
+  if ((v[s->ninputs] = strdup(path)) != NULL) s->ninputs++;
+}
+
 // Add a file's contents to the inputs hash (false if it cannot be read).
 static bool hashFile(Loader* L, const char* path) {
+  noteInput(L->s, path);
   FILE* f = fopen(path, "rb");
   if (!f) return false;
   unsigned char buf[8192];
@@ -1041,6 +1057,33 @@ static void readGeometry(Loader* L, struct fy_node* root) {
   }
 }
 
+// The canonical hash (aswsStudy.canon_sha256): every top-level pair but run_limits, emitted
+// as one-line JSON (libfyaml drops comments; quoting and layout become one form), one per line.
+// Values stay as written (2.50 is not 2.5): only what cannot change a case is left out.
+static void canonicalHash(struct fy_node* root, char out[65]) {
+  aswsSha256 h;
+  asws_sha256Init(&h);
+  const enum fy_emitter_cfg_flags fl =
+      FYECF_MODE_JSON_ONELINE | FYECF_WIDTH_INF | FYECF_NO_ENDING_NEWLINE;
+  void* it = NULL;
+  struct fy_node_pair* p;
+  while ((p = fy_node_mapping_iterate(root, &it)) != NULL) {
+    const char* key = fy_node_get_scalar0(fy_node_pair_key(p));
+    if (key && strcmp(key, "run_limits") == 0) continue;
+    char* k = fy_emit_node_to_string(fy_node_pair_key(p), fl);
+    char* v = fy_emit_node_to_string(fy_node_pair_value(p), fl);
+    asws_sha256Update(&h, k ? k : "", k ? strlen(k) : 0);
+    asws_sha256Update(&h, ":", 1);
+    asws_sha256Update(&h, v ? v : "", v ? strlen(v) : 0);
+    asws_sha256Update(&h, "\n", 1);
+    free(k);
+    free(v);
+  }
+  unsigned char d[32];
+  asws_sha256Final(&h, d);
+  for (int i = 0; i < 32; i++) snprintf(out + 2 * i, 3, "%02x", d[i]);
+}
+
 static aswStatus loadParsed(ysCtx* c, aswsStudy* s, const char* models_dir) {
   Loader L;
   memset(&L, 0, sizeof(L));
@@ -1062,6 +1105,10 @@ static aswStatus loadParsed(ysCtx* c, aswsStudy* s, const char* models_dir) {
   if (ys_errorCount(c) == 0) readStore(&L, root);
   if (ys_errorCount(c) == 0) readGeometry(&L, root);
   if (ys_errorCount(c) > 0) return c->code;
+  struct fy_node* lim = ys_get(root, "run_limits");
+  s->limit_time_h = ys_number(lim, "time_h", 0);
+  s->limit_disk_gb = ys_number(lim, "disk_GB", 0);
+  canonicalHash(root, s->canon_sha256);
   asws_selectOutputs(s);
   unsigned char d[32];
   asws_sha256Final(&L.inputs, d);
@@ -1135,6 +1182,8 @@ void asws_freeStudy(aswsStudy* s) {
   for (int i = 0; i < s->nsubjects && s->subjects; i++) aswg_envelopeFree(s->subjects[i].reach);
   aswg_clearanceFree(s->clearance);
   free(s->subjects);
+  for (int i = 0; i < s->ninputs; i++) free(s->inputs[i]);
+  free(s->inputs);
   free(s->text);
   asw_profileFree(&s->csv_profile);
   char path[sizeof(s->path)], dir[sizeof(s->dir)];

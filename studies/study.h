@@ -151,7 +151,16 @@ typedef struct aswsStudy_ {
   char* text;       // the file verbatim (owned), len bytes, NUL-terminated
   size_t len;
   char sha256[65];         // SHA-256 of text, lowercase hex
+  // SHA-256 of the parsed document in a normal form (each top-level key but run_limits, as
+  // one-line JSON: comments, layout and quoting do not count; docs/study-format.md). A resume
+  // compares this one, so an edit of comments alone continues the run.
+  char canon_sha256[65];
   char inputs_sha256[65];  // SHA-256 over the model and CSV files the study uses
+  // The input files the study read (models, CSV, cockpit mesh), resolved; owned.
+  int ninputs;
+  char** inputs;
+  // run_limits (docs/study-format.md): what `armsweep run` starts without --yes; 0: defaults.
+  double limit_time_h, limit_disk_gb;
   uint64_t seed;
   char model_note[256];    // "" or a note that a fallback model is used
 
@@ -321,11 +330,14 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep);
 aswStatus asws_loadRunStudy(aswsStudy* s, const char* out_dir, const char* models_dir,
                             aswError* err);
 
-// `armsweep info`: print what OUT holds and how complete it is. verify: check every case's
-// CRC32. Returns an exit code.
-int asws_info(const char* out_dir, int verify, FILE* out);
+// `armsweep info`: print what OUT holds and how complete it is, every shard checked against
+// its record (verify.h). verify: also check every case's CRC-32. partial: damaged shards are
+// reported on the first line instead of failing. Returns an exit code (2: something damaged).
+int asws_info(const char* out_dir, int verify, int partial, FILE* out);
 
-// `armsweep pack`: one self-contained HDF5 file from a run directory. Returns an exit code.
-int asws_pack(const char* out_dir, const char* file, FILE* msg);
+// `armsweep pack`: one self-contained HDF5 file from a run directory (its verified shards;
+// refused when the run is damaged or incomplete unless partial, and when the file would be
+// inside the run directory or one of its inputs). Returns an exit code.
+int asws_pack(const char* out_dir, const char* file, int partial, FILE* msg);
 
 #endif  // ASW_STUDY_H

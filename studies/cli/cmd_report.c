@@ -9,9 +9,11 @@
 #include "cli.h"
 #include "rank.h"
 #include "report.h"
+#include "verify.h"
 
 const char cmd_rank_usage[] =
     "usage: armsweep rank OUT [--by KEY] [--subject NAME] [--top N] [-o FILE.csv] [--no-store]\n"
+    "                     [--partial]\n"
     "\n"
     "Ranks the cockpit layouts (cases) of a run for each subject, best first, and lists apart\n"
     "those that cannot be used (knob out of reach, interfering with the cockpit, over capacity,\n"
@@ -28,13 +30,17 @@ const char cmd_rank_usage[] =
     "  --top N           print the best N layouts per subject (default 10; 0 = all)\n"
     "  -o, --output FILE the CSV (default: OUT/ranking.csv for a run directory, else none)\n"
     "      --no-store    do not write OUT/ranking.h5 (the rankings by every key)\n"
+    "      --partial     read damaged or incomplete results anyway: only the shards that pass\n"
+    "                    the checks; the first line and every verdict say so\n"
     "\n"
+    "A run directory is checked against its records first (every shard's size and SHA-256,\n"
+    "docs/hdf5.md); damaged or incomplete results are refused unless --partial.\n"
     "Exit codes: 0 done, 1 bad usage, unknown subject or key, or not a results file,\n"
-    "2 results missing or unreadable, or an output cannot be written.\n";
+    "2 results missing, unreadable, damaged or incomplete, or an output cannot be written.\n";
 
 const char cmd_report_usage[] =
     "usage: armsweep report OUT -o FILE [--format html|md|csv] [--subject NAME] [--top N]\n"
-    "                       [--by KEY]\n"
+    "                       [--by KEY] [--partial]\n"
     "\n"
     "Writes the assessor report of a run: one self-contained HTML file (no network, no external\n"
     "files; prints to PDF from a browser) with the study and the subjects in plain words, the\n"
@@ -49,9 +55,11 @@ const char cmd_report_usage[] =
     "  --subject NAME     only this subject profile\n"
     "  --top N            best layouts shown per subject (default 5, at most 50)\n"
     "  --by KEY           ranking key for 'best' (default demand; see 'armsweep help rank')\n"
+    "  --partial          report on damaged or incomplete results anyway (the shards that pass\n"
+    "                     the checks); the first line and every verdict say so\n"
     "\n"
     "Exit codes: 0 done, 1 bad usage, unknown subject or key, or not a results file,\n"
-    "2 results missing or unreadable, or the report cannot be written.\n";
+    "2 results missing, unreadable, damaged or incomplete, or the report cannot be written.\n";
 
 // Parse a non-negative count.
 static int parseCount(const char* cmd, const char* opt, const char* s, long* v) {
@@ -72,13 +80,70 @@ static int badKey(const char* cmd, const char* s) {
   return CLI_EXIT_USAGE;
 }
 
-// Open the results; map reader errors to exit codes.
-static int openResults(const char* cmd, aswrResults* r, const char* path) {
-  char msg[4600];
+// A run directory (or its results.h5): checked against its records (studies/verify.h), then
+// read from the shards that passed. Damaged or incomplete results are refused (exit 2) unless
+// partial, which reads the shards that passed and says so first in every output.
+static int openRun(const char* cmd, aswrResults* r, const char* dir, int partial) {
+  aswsRunCheck rc;
+  char msg[4600], note[2048];
+  int c = asws_checkRun(dir, -1, &rc, msg, sizeof(msg));
+  if (c != 0) {
+    cli_error("%s: '%s' holds no readable armsweep run: %s", cmd, dir, msg);
+    return CLI_EXIT_IO;
+  }
+  if (asws_readDecision(&rc, dir, partial, note, sizeof(note), msg, sizeof(msg)) != 0) {
+    cli_error("%s: %s", cmd, msg);
+    asws_freeRunCheck(&rc);
+    return CLI_EXIT_IO;
+  }
+  int64_t *ix = NULL, *cnt = NULL;
+  int64_t n = asws_runCheckReadable(&rc, &ix, &cnt);
+  int code = CLI_EXIT_OK;
+  if (n < 0) {
+    cli_error("%s: out of memory", cmd);
+    code = CLI_EXIT_INTERNAL;
+  } else {
+    aswrShards sh = {n, ix, cnt, rc.m.shard_cases, rc.m.ncases};
+    int o = aswr_openRun(r, dir, &sh, note, msg, sizeof(msg));
+    if (o != ASWR_OK) {
+      cli_error("%s: %s", cmd, msg);
+      code = o == ASWR_EIO ? CLI_EXIT_IO : CLI_EXIT_USAGE;
+    }
+  }
+  free(ix);
+  free(cnt);
+  asws_freeRunCheck(&rc);
+  return code;
+}
+
+// Open the results; map reader errors to exit codes. A results file standing alone (packed, or
+// made by another program) is complete when no case is "not run"; an incomplete one is refused
+// (exit 2) unless partial.
+static int openResults(const char* cmd, aswrResults* r, const char* path, int partial) {
+  char msg[4600], dir[4200];
+  if (aswr_runDir(path, dir, sizeof(dir))) return openRun(cmd, r, dir, partial);
   int rc = aswr_open(r, path, msg, sizeof(msg));
-  if (rc == ASWR_OK) return CLI_EXIT_OK;
-  cli_error("%s: %s", cmd, msg);
-  return rc == ASWR_EIO ? CLI_EXIT_IO : CLI_EXIT_USAGE;
+  if (rc != ASWR_OK) {
+    cli_error("%s: %s", cmd, msg);
+    return rc == ASWR_EIO ? CLI_EXIT_IO : CLI_EXIT_USAGE;
+  }
+  int64_t notrun = 0;
+  for (int64_t c = 0; c < r->n; c++) notrun += r->status[c] == ASWR_ST_NOT_RUN;
+  const char* st = r->state[0] ? r->state : "not recorded";
+  if (notrun == 0) return CLI_EXIT_OK;
+  if (!partial) {
+    cli_error("%s: '%s': the results are incomplete: %lld of %lld cases not run (state %s); "
+              "read them anyway with --partial",
+              cmd, path, (long long)notrun, (long long)r->n, st);
+    aswr_close(r);
+    return CLI_EXIT_IO;
+  }
+  snprintf(r->partial, sizeof(r->partial),
+           "PARTIAL READING of %s: %lld of %lld cases (%.1f%%); %lld not run (state %s): every "
+           "verdict below covers these cases only",
+           path, (long long)(r->n - notrun), (long long)r->n,
+           r->n ? 100.0 * (double)(r->n - notrun) / (double)r->n : 100.0, (long long)notrun, st);
+  return CLI_EXIT_OK;
 }
 
 static int findSubject(const char* cmd, const aswrResults* r, const char* name) {
@@ -124,6 +189,7 @@ typedef struct {
   const char* csv;
   long top;
   int store;
+  int partial;
 } RankArgs;
 
 static int parseRank(int argc, char** argv, RankArgs* a) {
@@ -143,6 +209,8 @@ static int parseRank(int argc, char** argv, RankArgs* a) {
       a->csv = argv[++i];
     } else if (strcmp(o, "--no-store") == 0) {
       a->store = 0;
+    } else if (strcmp(o, "--partial") == 0) {
+      a->partial = 1;
     } else if (o[0] == '-' && o[1]) {
       cli_error("rank: unknown option or missing value '%s' (see 'armsweep help rank')", o);
       return -1;
@@ -166,7 +234,7 @@ int cmd_rank(int argc, char** argv) {
   int key = a.by ? aswr_keyParse(a.by) : ASWR_BY_DEMAND;
   if (key < 0) return badKey("rank", a.by);
   aswrResults r;
-  int rc = openResults("rank", &r, a.out_dir);
+  int rc = openResults("rank", &r, a.out_dir, a.partial);
   if (rc != CLI_EXIT_OK) return rc;
   char msg[1024];
   int only = -1;
@@ -228,11 +296,14 @@ int cmd_report(int argc, char** argv) {
   const char* in = NULL;
   const char* by = NULL;
   const char* subject = NULL;
+  int partial = 0;
   for (int i = 1; i < argc; i++) {
     const char* o = argv[i];
     int has = i + 1 < argc;
     if ((strcmp(o, "-o") == 0 || strcmp(o, "--output") == 0) && has) {
       opt.output = argv[++i];
+    } else if (strcmp(o, "--partial") == 0) {
+      partial = 1;
     } else if (strcmp(o, "--format") == 0 && has) {
       const char* f = argv[++i];
       if (strcmp(f, "html") == 0) {
@@ -281,7 +352,7 @@ int cmd_report(int argc, char** argv) {
     opt.key = (aswrKey)k;
   }
   aswrResults r;
-  int rc = openResults("report", &r, in);
+  int rc = openResults("report", &r, in, partial);
   if (rc != CLI_EXIT_OK) return rc;
   char msg[1024];
   if (subject && (opt.subject = findSubject("report", &r, subject)) < 0) {

@@ -35,17 +35,24 @@ const char cmd_run_usage[] =
     "      --quiet             same as --progress none\n";
 
 const char cmd_info_usage[] =
-    "usage: armsweep info OUT [--verify]\n"
+    "usage: armsweep info OUT [--verify] [--partial]\n"
     "\n"
     "Prints what a run directory holds: the study, the number of cases done and by status, the\n"
-    "shards complete, partial and missing, and how to resume. --verify re-reads every case and\n"
-    "checks its CRC-32 (exit code 2 if any is bad).\n";
+    "shards complete, partial, missing and damaged, and how to resume. Every shard's size and\n"
+    "SHA-256 are checked against the record made when it was published (docs/hdf5.md).\n"
+    "--verify also re-reads every case and checks its CRC-32. Exit code 2 if a shard is\n"
+    "damaged, deleted or has a bad CRC; with --partial, 0 and the first line says what is\n"
+    "damaged.\n";
 
 const char cmd_pack_usage[] =
-    "usage: armsweep pack OUT FILE.h5\n"
+    "usage: armsweep pack OUT FILE.h5 [--partial]\n"
     "\n"
     "Writes one self-contained HDF5 file with everything results.h5 shows (no virtual\n"
-    "datasets), e.g. for MATLAB before R2021b or to hand results on.\n";
+    "datasets), e.g. for MATLAB before R2021b or to hand results on. FILE.h5 must be outside\n"
+    "the run directory and none of the run's inputs (exit code 1). A damaged or incomplete run\n"
+    "is refused (exit code 2, naming the shard) unless --partial: the packed file then holds the\n"
+    "verified shards only, says so in its root attribute `partial`, and the first line printed\n"
+    "says what is missing.\n";
 
 static int loadError(const aswError* err) {
   fprintf(stderr, "%s\n", err->msg[0] ? err->msg : asw_strerror(err->code));
@@ -262,10 +269,12 @@ int cmd_run(int argc, char** argv) {
 
 int cmd_info(int argc, char** argv) {
   const char* dir = NULL;
-  int verify = 0;
+  int verify = 0, partial = 0;
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--verify") == 0) {
       verify = 1;
+    } else if (strcmp(argv[i], "--partial") == 0) {
+      partial = 1;
     } else if (argv[i][0] == '-') {
       cli_error("info: unknown option '%s'", argv[i]);
       return CLI_EXIT_USAGE;
@@ -278,16 +287,30 @@ int cmd_info(int argc, char** argv) {
     return CLI_EXIT_USAGE;
   }
   setenv("ARMSWEEP_MODELS", cli_modelDir(), 0);
-  return asws_info(dir, verify, stdout);
+  return asws_info(dir, verify, partial, stdout);
 }
 
 int cmd_pack(int argc, char** argv) {
-  if (argc != 3) {
+  const char* arg[2] = {NULL, NULL};
+  int n = 0, partial = 0;
+  for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "--partial") == 0) {
+      partial = 1;
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      cli_error("pack: unknown option '%s' (see 'armsweep help pack')", argv[i]);
+      return CLI_EXIT_USAGE;
+    } else if (n < 2) {
+      arg[n++] = argv[i];
+    } else {
+      n = 3;
+    }
+  }
+  if (n != 2) {
     cli_error("pack: expected OUT FILE.h5 (see 'armsweep help pack')");
     return CLI_EXIT_USAGE;
   }
   setenv("ARMSWEEP_MODELS", cli_modelDir(), 0);
-  int rc = asws_pack(argv[1], argv[2], stderr);
-  if (rc == 0) fprintf(stderr, "packed %s into %s\n", argv[1], argv[2]);
+  int rc = asws_pack(arg[0], arg[1], partial, stderr);
+  if (rc == 0) fprintf(stderr, "packed %s into %s\n", arg[0], arg[1]);
   return rc;
 }

@@ -432,8 +432,8 @@ Test(shards, packed_chunks_read_back_exactly, .timeout = 120) {
       asws_shardName(name, sizeof(name), shard);
       snprintf(path, sizeof(path), "%s/%s", dir, name);
       memset(back, 0xA5, r.bytes * N);
-      cr_assert_eq(asws_h5ReadShard(&s, &r, path, shard * N, N, back, msg, sizeof(msg)), 0, "%s",
-                   msg);
+      cr_assert_eq(asws_h5ReadShard(&s, &r, path, shard, shard * N, N, back, msg, sizeof(msg)), 0,
+                   "%s", msg);
       const aswsOutput* o;
       const int nout = asws_outputs(&s, &o);
       for (int c = 0; c < N; c++) {

@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# Readers verify what they read (docs/hdf5.md, "Verification"): a truncated, a deleted and a
+# bit-flipped shard make rank, report, pack and info exit 2 naming the shard; with --partial
+# they go on and say so on their first line; a resume recomputes the damaged shard and gives
+# the results of the undamaged run. pack never writes into the run directory or over one of its
+# inputs, and a shard with more cases than the run's (the old heap overflow) is refused, also
+# when it has no record. Exit 0 pass, 77 skip, else fail.
+set -u
+. "${ASW_ROOT:-.}/tests/common/e2e.sh"
+need_py h5py
+CMP="$PY $ROOT/tests/studies/h5compare.py"
+fails=0
+check() { if [ "$1" != 0 ]; then echo "FAIL: $2"; fails=$((fails + 1)); else echo "ok: $2"; fi; }
+
+# The study of e2e_run (240 cases in 30 shards of 8), with its model file next to it (an input
+# pack must not overwrite).
+cp "$ROOT/engine/models/paper.yaml" "$T/model.yaml"
+sed "s|^model: .*||" "$ROOT/tests/studies/kill.yaml" > "$T/study.yaml"
+printf 'model: model.yaml\n' >> "$T/study.yaml"
+"$BIN" run "$T/study.yaml" -o "$T/ok" -j 2 --quiet; rc=$?
+[ "$rc" = 0 ] || [ "$rc" = 3 ]; check $? "reference run completes (exit $rc)"
+SH=shards/shard_000003.h5
+
+# Run a reader: expect CODE, a pattern in its messages, and (optional) its first output line.
+reader() {  # reader CODE PATTERN FIRSTLINE -- ARGS...
+  local code=$1 pat=$2 first=$3; shift 4
+  "$BIN" "$@" > "$T/out.txt" 2> "$T/err.txt"; local rc=$?
+  local what="$* -> $rc"
+  [ "$rc" = "$code" ] || { check 1 "$what (want $code): $(head -c 300 "$T/err.txt")"; return; }
+  if [ -n "$pat" ] && ! grep -q -- "$pat" "$T/err.txt" "$T/out.txt"; then
+    check 1 "$what: no '$pat' in: $(head -c 300 "$T/err.txt")"; return
+  fi
+  if [ -n "$first" ]; then
+    local line
+    case "$first" in stdout) line=$(head -n 1 "$T/out.txt");; stderr) line=$(head -n 1 "$T/err.txt");;
+      *) line=$(head -n 1 "$first");; esac
+    echo "$line" | grep -q 'PARTIAL READING' || { check 1 "$what: first line '$line'"; return; }
+  fi
+  check 0 "$what"
+}
+
+damage() {  # damage KIND DIR
+  case $1 in
+    truncated) truncate -s 20000 "$2/$SH" ;;
+    deleted) rm "$2/$SH" ;;
+    flipped) $PY - "$2/$SH" <<'PYEOF'
+import sys
+p = sys.argv[1]
+b = bytearray(open(p, "rb").read())
+b[len(b) // 2] ^= 0x10
+open(p, "wb").write(bytes(b))
+PYEOF
+    ;;
+  esac
+}
+
+for kind in truncated deleted flipped; do
+  D=$T/$kind
+  cp -r "$T/ok" "$D"
+  damage "$kind" "$D"
+  rm -f "$T/r.html" "$T/p.h5"
+  reader 2 "shard_000003.h5" "" -- rank "$D" --no-store
+  reader 2 "shard_000003.h5" "" -- report "$D" -o "$T/r.html"
+  [ ! -e "$T/r.html" ]; check $? "$kind: a refused report writes nothing"
+  reader 2 "shard_000003.h5" "" -- pack "$D" "$T/p.h5"
+  [ ! -e "$T/p.h5" ]; check $? "$kind: a refused pack writes nothing"
+  reader 2 "shard_000003.h5" "" -- info "$D"
+  # A partial reading: the first line of each output says so.
+  reader 0 "" stdout -- rank "$D" --no-store --partial -o "$T/rank.csv"
+  head -n 1 "$T/rank.csv" | grep -q '^# PARTIAL READING'; check $? "$kind: rank --partial: the CSV's first line"
+  grep -q "232 of 240 cases" "$T/out.txt"; check $? "$kind: rank --partial counts the cases read"
+  reader 0 "" "$T/r.md" -- report "$D" --partial -o "$T/r.md" --format md
+  reader 0 "" "$T/r.csv" -- report "$D" --partial -o "$T/r.csv" --format csv
+  "$BIN" report "$D" --partial -o "$T/r.html" 2>/dev/null
+  grep -q '<body>' "$T/r.html" && sed -n '/<body>/{n;p;q}' "$T/r.html" | grep -q 'PARTIAL READING'; check $? "$kind: report --partial: the HTML body starts with the partial note"
+  grep -c 'PASS (partial reading)\|FAIL (partial reading)' "$T/r.html" | grep -qv '^0$'; check $? "$kind: report --partial: verdicts say partial"
+  ! grep -q '>PASS<\|>FAIL<' "$T/r.html"; check $? "$kind: report --partial: no verdict without the partial note"
+  reader 0 "" stderr -- pack "$D" "$T/p.h5" --partial
+  $PY -c "import h5py,sys; f=h5py.File('$T/p.h5','r'); assert f.attrs['partial'].startswith('PARTIAL READING'); assert (f['/cases/status'][24:32] == 0).all()"; check $? "$kind: the partial pack records it and leaves the shard's cases not run"
+  rm -f "$T/p.h5"
+  reader 0 "" stdout -- info "$D" --partial
+  # A resume sets the damaged shard aside (.bad) and recomputes it: the results of the undamaged run.
+  "$BIN" run --resume "$D" -j 2 --quiet 2> "$T/err.txt"; rc=$?
+  [ "$rc" = 0 ] || [ "$rc" = 3 ]; check $? "$kind: resume completes (exit $rc)"
+  $CMP "$T/ok/results.h5" "$D/results.h5" > /dev/null; check $? "$kind: resumed results identical to the undamaged run's"
+  reader 0 "" "" -- rank "$D" --no-store
+  rm -rf "$D"
+done
+
+# A shard holding more cases than the run's (another run's, shard size 16) in place of shard 3:
+# refused by its checksum, and without its record by its shape, never read past a buffer.
+"$BIN" run "$T/study.yaml" -o "$T/big" -j 2 --quiet --shard-cases 16
+D=$T/swap
+cp -r "$T/ok" "$D"
+cp "$T/big/shards/shard_000001.h5" "$D/$SH"
+reader 2 "shard_000003.h5" "" -- pack "$D" "$T/p.h5"
+grep -v '"shard":3,' "$T/ok/published.jsonl" > "$D/published.jsonl"
+reader 2 "shard_000003.h5.*holds shard 1" "" -- pack "$D" "$T/p.h5"
+reader 2 "shard_000003.h5" "" -- rank "$D" --no-store
+reader 2 "shard_000003.h5" "" -- info "$D"
+# Without a record but intact (the writer was killed between publishing and recording it):
+# checked in full, read, and recorded by the next resume.
+cp -r "$T/ok" "$T/norec"
+grep -v '"shard":3,' "$T/ok/published.jsonl" > "$T/norec/published.jsonl"
+reader 0 "not recorded yet" "" -- info "$T/norec"
+reader 0 "" "" -- rank "$T/norec" --no-store
+"$BIN" run --resume "$T/norec" --quiet; rc=$?
+[ "$rc" = 0 ] || [ "$rc" = 3 ]; check $? "resume of a run with an unrecorded shard (exit $rc)"
+grep -q '"shard":3,' "$T/norec/published.jsonl"; check $? "the resume recorded the shard"
+
+# pack never writes into the run directory or over one of its inputs.
+for dest in "$T/ok/$SH" "$T/ok/manifest.json" "$T/ok/study.yaml" "$T/ok/results.h5" \
+            "$T/ok/packed.h5" "$T/ok/shards/new.h5" "$T/study.yaml" "$T/model.yaml"; do
+  before=$(sha256sum "$dest" 2>/dev/null)
+  reader 1 "pack:" "" -- pack "$T/ok" "$dest"
+  [ "$(sha256sum "$dest" 2>/dev/null)" = "$before" ]; check $? "pack left $dest as it was"
+done
+ln -s "$T/ok/results.h5" "$T/link.h5"
+reader 1 "inside the run directory" "" -- pack "$T/ok" "$T/link.h5"
+reader 0 "" "" -- pack "$T/ok" "$T/fine.h5"
+$CMP "$T/ok/results.h5" "$T/fine.h5" > /dev/null; check $? "the packed copy holds the run's results"
+
+echo "e2e_verify: $fails failure(s)"
+[ "$fails" = 0 ]
