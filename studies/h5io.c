@@ -410,6 +410,41 @@ int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
   return 0;
 }
 
+double asws_h5StoredBytesPerCase(const aswsStudy* s, const aswsRecord* layout,
+                                 int64_t shard_cases, int count, const unsigned char* recs) {
+  const aswsOutput* o;
+  const int nout = asws_outputs(s, &o);
+  double total = 0;
+  size_t maxraw = 0;
+  for (int i = 0; i < nout; i++) {
+    const size_t nb = asws_typeSize(o[i].type) * asws_outputInner(s, &o[i]);
+    if (nb * (size_t)count > maxraw) maxraw = nb * (size_t)count;
+  }
+  unsigned char* raw = count > 0 ? malloc(2 * maxraw + 64) : NULL;
+  unsigned char* z = count > 0 ? malloc(compressBound((uLong)maxraw) + 64) : NULL;
+  for (int i = 0; i < nout; i++) {
+    hsize_t dims[kMaxRank];
+    const int rank = shapeOf(s, &o[i], (hsize_t)shard_cases, dims);
+    const size_t es = asws_typeSize(o[i].type), nb = es * asws_outputInner(s, &o[i]);
+    if (isCompact(&o[i], rank, dims) || s->compression <= 0 || !raw || !z) {
+      total += (double)nb;
+      continue;
+    }
+    // Shuffled and deflated as the writer does (asws_h5PackShard), over the sampled cases.
+    gather(layout, i, nb, recs, count, raw);
+    shuffleBytes(raw + maxraw, raw, nb * (size_t)count, es);
+    uLongf zn = (uLongf)(compressBound((uLong)maxraw) + 64);
+    if (compress2(z, &zn, raw + maxraw, (uLong)(nb * (size_t)count), s->compression) == Z_OK) {
+      total += (double)zn / count;
+    } else {
+      total += (double)nb;
+    }
+  }
+  free(raw);
+  free(z);
+  return total;
+}
+
 int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* dir,
                       int64_t shard, int64_t first, int count, const unsigned char* recs,
                       int complete, const aswsPacked* pk, char* msg, size_t cap) {

@@ -47,6 +47,12 @@ int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
                      const unsigned char* recs, aswsPacked* pk);
 void asws_h5PackFree(aswsPacked* pk);
 
+// Bytes a shard of shard_cases cases stores per case, from count sampled records: datasets
+// stored compact count raw, the others as the writer shuffles and deflates them. Writes
+// nothing (armsweep check's disk estimate).
+double asws_h5StoredBytesPerCase(const aswsStudy* s, const aswsRecord* layout,
+                                 int64_t shard_cases, int count, const unsigned char* recs);
+
 // Write shard `shard` (cases first .. first+count-1, records recs[count]) into
 // dir/shards/shard_NNNNNN.h5: written to a .tmp name, fsynced, renamed, directory fsynced.
 // complete = every case of the shard has a status. pk (nullable): the chunks of its filtered

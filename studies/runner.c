@@ -628,13 +628,6 @@ static void runCases(Run* r) {
 //------------------------------------------------------------------------------------------------
 // The run directory
 
-static int autoShardCases(const aswsStudy* s, size_t rec_bytes) {
-  int64_t k = 8;
-  while (k < 4096 && k * 32 < s->ncases) k *= 2;
-  while (k > 1 && (double)k * rec_bytes > 64.0 * 1024 * 1024) k /= 2;
-  return (int)k;
-}
-
 static int fail(aswsRunReport* rep, int code, const char* fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
@@ -1153,6 +1146,28 @@ static int openRunDir(Run* r, aswsRunReport* rep, int* lockfd) {
   return 0;
 }
 
+// Whether this session may start: the estimate of its `cases` cases within the limits
+// (asws_checkLimits), first by upper bounds, then, when a bound is over, from timed cases.
+// Returns 0, or 1 with the message (--yes starts it anyway).
+static int overLimits(Run* r, int64_t cases, int64_t K, aswsRunReport* rep) {
+  if (r->o->yes || cases <= 0) return 0;
+  aswsEstimate e;
+  char msg[700];
+  for (int sampled = 0; sampled < 2; sampled++) {
+    if (asws_estimate(r->s, cases, r->threads, K, sampled ? 1.0 : 0, &e) != ASW_OK) {
+      return fail(rep, 4, "out of memory");
+    }
+    if (asws_checkLimits(r->s, &e, r->o->out_dir, msg, sizeof(msg)) == 0) return 0;
+  }
+  char t[32], d[32], m[32];
+  asws_estimateText(&e, t, d, m, sizeof(t));
+  return fail(rep, 1,
+              "not started: %s (%lld cases to compute: %s, %s on disk, %s of memory; `armsweep "
+              "check` shows the estimate); give --yes to start it anyway, or raise run_limits in "
+              "the study (docs/study-format.md)",
+              msg, (long long)cases, t, d, m);
+}
+
 int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep) {
   memset(rep, 0, sizeof(*rep));
   asws_h5Quiet();
@@ -1173,13 +1188,26 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep) {
   }
   asws_recordClear(s, &r.layout, r.fill);
 
+  // A new run is estimated before anything is written: a refused one leaves OUT untouched.
+  char mpath[1100], ypath[1100];
+  snprintf(mpath, sizeof(mpath), "%s/manifest.json", o->out_dir);
+  snprintf(ypath, sizeof(ypath), "%s/study.yaml", o->out_dir);
+  const int fresh = access(mpath, F_OK) != 0 && access(ypath, F_OK) != 0;
+  if (fresh) {
+    const int64_t k = o->shard_cases > 0 ? o->shard_cases : s->shard_cases;
+    int lim = overLimits(&r, r.N, k, rep);
+    if (lim != 0) {
+      freeRun(&r);
+      return lim;
+    }
+  }
   int lockfd = -1;
   int rc = openRunDir(&r, rep, &lockfd);
   if (rc == -1) {
     // New run: shard size, manifest and study copy, shard directory.
     r.K = o->shard_cases > 0 ? o->shard_cases
                              : (s->shard_cases > 0 ? s->shard_cases
-                                                   : autoShardCases(s, r.layout.bytes));
+                                                   : asws_autoShardCases(s, r.layout.bytes));
     if (r.K > s->ncases && s->ncases > 0) r.K = s->ncases;
     r.nshards = (s->ncases + r.K - 1) / r.K;
     if (writeManifest(&r, NULL, NULL, NULL) != 0) {
@@ -1194,6 +1222,7 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep) {
     rc = fail(rep, 2, "cannot create '%s': %s", sdir, strerror(errno));
   }
   if (rc == 0) rc = scanShards(&r, rep);
+  if (rc == 0 && !fresh) rc = overLimits(&r, r.todo, r.K, rep);
   if (rc != 0) {
     if (lockfd >= 0) close(lockfd);
     freeRun(&r);

@@ -223,8 +223,7 @@ static const ysKey kGeometryKeys[] = {
     {0}};
 
 static const ysKey kRunLimitKeys[] = {
-    {.name = "time_h", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX, .min = 0, .max = 1e6,
-     .unit = "h"},
+    {.name = "time_h", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX, .min = 0, .max = 1e6},
     {.name = "disk_GB", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX, .min = 0, .max = 1e9},
     {0}};
 

@@ -293,6 +293,50 @@ uint32_t asws_recordCrc(const aswsStudy* s, const aswsRecord* r, const unsigned 
 int asws_outputIndex(const aswsStudy* s, const char* path);
 
 //------------------------------------------------------------------------------------------------
+// Estimates of a run before it starts (studies/estimate.c, docs/cli.md `check`).
+
+// Upper bound of the cost of a frame on one thread [s]: about 40 times the cost of the paper's
+// case and 4 times the dearest frames measured (the weakest profiles of studies/overnight.yaml
+// on a loaded machine). `run` times a sample of cases only when the bound could exceed the time
+// limit.
+#define ASWS_FRAME_COST_BOUND 2e-3
+// What `run` starts without --yes (the study's run_limits change them).
+enum { ASWS_DEFAULT_TIME_H = 72, ASWS_DEFAULT_DISK_GB = 500 };
+
+typedef struct aswsEstimate_ {
+  int64_t cases;             // cases to compute
+  int64_t shard_cases, nshards;
+  int threads;
+  double record_bytes;       // bytes of one case record in memory
+  double frames_per_case;    // mean frames
+  int sampled;               // cases timed (0: the figures are upper bounds)
+  double s_per_case, s_per_frame;  // measured on one thread (sampled)
+  double time_s;             // computing time on `threads` threads
+  double bytes_per_case;     // stored per case (compressed when sampled)
+  double disk_bytes;         // shards of these cases, with their HDF5 metadata
+  double memory_bytes;       // peak resident memory of the run
+} aswsEstimate;
+
+// The automatic shard size (docs/hdf5.md): the smallest power of two >= 8 giving at most 32
+// shards, up to 4096, and at most 64 MiB of records.
+int asws_autoShardCases(const aswsStudy* s, size_t rec_bytes);
+
+// Estimate a run of `cases` cases on `threads` threads (<= 0: all cores) with shards of
+// shard_cases (<= 0: automatic). sample_s > 0: time up to 8 cases spread over [0, cases) for
+// about that long (at least one); otherwise upper bounds. Returns ASW_OK or ASW_ERR_NOMEM.
+aswStatus asws_estimate(const aswsStudy* s, int64_t cases, int threads, int64_t shard_cases,
+                        double sample_s, aswsEstimate* e);
+
+// The estimate's time, disk and memory in words ("3.2 h", "41.0 GB", ...), cap bytes each.
+void asws_estimateText(const aswsEstimate* e, char* time, char* disk, char* mem, size_t cap);
+
+// Whether `run` may start: 0, or 1 with msg when the estimate exceeds the time or disk limit
+// (run_limits or the defaults), the free space where out_dir is (NULL: not checked) or the
+// machine's memory.
+int asws_checkLimits(const aswsStudy* s, const aswsEstimate* e, const char* out_dir, char* msg,
+                     size_t cap);
+
+//------------------------------------------------------------------------------------------------
 // Running a study (studies/runner.c).
 
 enum { ASWS_PROGRESS_AUTO = 0, ASWS_PROGRESS_BAR, ASWS_PROGRESS_PLAIN, ASWS_PROGRESS_NONE };
@@ -307,6 +351,7 @@ typedef struct aswsRunOptions_ {
   double progress_interval;  // seconds between plain lines (<= 0: 60)
   int64_t case_limit;     // > 0: run only cases [0, case_limit) (benchmarks)
   int install_signals;    // handle SIGINT/SIGTERM/SIGUSR1/SIGHUP
+  int yes;                // start even when the estimate exceeds a limit (asws_checkLimits)
   const char* command_line;
 } aswsRunOptions;
 

@@ -8,11 +8,15 @@
 #include "study.h"
 
 const char cmd_check_usage[] =
-    "usage: armsweep check STUDY.yaml [--sample N]\n"
+    "usage: armsweep check STUDY.yaml [--sample N] [-j N]\n"
     "\n"
     "Validates a study file (docs/study-format.md), loads its models and CSV, and prints the\n"
     "number of cases, the swept parameters and a sample of expanded cases (the first N, default\n"
-    "5, and the last). Problems are reported as FILE:LINE:COL: error: ... (exit code 1).\n";
+    "5, and the last). Problems are reported as FILE:LINE:COL: error: ... (exit code 1).\n"
+    "Then the estimate of a run: its shards, computing time on -j N threads (default: all\n"
+    "cores) from a few cases timed for about a second, disk and memory, and whether\n"
+    "`armsweep run` would start it without --yes (its limits: 72 h and 500 GB, or the study's\n"
+    "run_limits).\n";
 
 const char cmd_run_usage[] =
     "usage: armsweep run STUDY.yaml -o OUT [-j N] [OPTIONS]\n"
@@ -32,7 +36,12 @@ const char cmd_run_usage[] =
     "      --progress MODE     auto (bar on a terminal, else a line a minute), bar, plain, none\n"
     "      --progress-interval S   seconds between plain progress lines (default 60)\n"
     "      --limit N           run only the first N cases (trials, benchmarks)\n"
-    "      --quiet             same as --progress none\n";
+    "      --yes               start even when the estimate exceeds a limit (see below)\n"
+    "      --quiet             same as --progress none\n"
+    "\n"
+    "Before it starts, a run is estimated as `armsweep check` does: it is refused (exit code\n"
+    "1) when its computing time or disk use exceeds the limits (72 h and 500 GB, or the\n"
+    "study's run_limits), the free space where OUT is, or the machine's memory, unless --yes.\n";
 
 const char cmd_info_usage[] =
     "usage: armsweep info OUT [--verify] [--partial]\n"
@@ -72,10 +81,41 @@ static void printCase(const aswsStudy* s, int64_t i) {
   printf(" frames=%d\n", asws_caseFrames(s, p));
 }
 
+// The estimate of a run of the whole study (asws_estimate): shards, time, disk, memory, limits.
+static void printEstimate(const aswsStudy* s, int threads) {
+  aswsEstimate e;
+  if (asws_estimate(s, s->ncases, threads, s->shard_cases, 1.0, &e) != ASW_OK) {
+    printf("  estimate: out of memory\n");
+    return;
+  }
+  char t[32], d[32], m[32], msg[700];
+  asws_estimateText(&e, t, d, m, sizeof(t));
+  printf("  estimate: %lld cases in %lld shards of %lld\n", (long long)e.cases,
+         (long long)e.nshards, (long long)e.shard_cases);
+  printf("    time    %s on %d thread%s (%d case%s timed: %.3g ms per case, %.3g us per frame)\n",
+         t, e.threads, e.threads == 1 ? "" : "s", e.sampled, e.sampled == 1 ? "" : "s",
+         e.s_per_case * 1e3, e.s_per_frame * 1e6);
+  printf("    disk    %s (%.0f bytes per case as stored)\n", d, e.bytes_per_case);
+  printf("    memory  %s (%d shard buffers of %.0f MB)\n", m, e.threads + 2,
+         (double)e.shard_cases * e.record_bytes / 1e6);
+  if (asws_checkLimits(s, &e, NULL, msg, sizeof(msg)) != 0) {
+    printf("  armsweep run refuses it without --yes: %s\n", msg);
+  } else {
+    printf("  within the limits of armsweep run (time %g h, disk %g GB; the free space is checked "
+           "where the run goes)\n",
+           s->limit_time_h > 0 ? s->limit_time_h : ASWS_DEFAULT_TIME_H,
+           s->limit_disk_gb > 0 ? s->limit_disk_gb : ASWS_DEFAULT_DISK_GB);
+  }
+}
+
 int cmd_check(int argc, char** argv) {
   const char* path = NULL;
-  long sample = 5;
+  long sample = 5, threads = 0;
   for (int i = 1; i < argc; i++) {
+    if (strcmp(argv[i], "-j") == 0 && i + 1 < argc) {
+      if (cli_parseCount(argv[++i], "check: -j", 1, 1024, &threads) != 0) return CLI_EXIT_USAGE;
+      continue;
+    }
     if (strcmp(argv[i], "--sample") == 0 && i + 1 < argc) {
       char* end;
       sample = strtol(argv[++i], &end, 10);
@@ -138,6 +178,7 @@ int cmd_check(int argc, char** argv) {
     if (s.ncases > shown + 1) printf("  ...\n");
     printCase(&s, s.ncases - 1);
   }
+  printEstimate(&s, (int)threads);
   asws_freeStudy(&s);
   return CLI_EXIT_OK;
 }
@@ -152,6 +193,7 @@ int cmd_run(int argc, char** argv) {
                                        {"progress-interval", required_argument, 0, 'i'},
                                        {"limit", required_argument, 0, 'l'},
                                        {"quiet", no_argument, 0, 'q'},
+                                       {"yes", no_argument, 0, 'y'},
                                        {0, 0, 0, 0}};
   aswsRunOptions o;
   memset(&o, 0, sizeof(o));
@@ -215,6 +257,7 @@ int cmd_run(int argc, char** argv) {
         o.case_limit = (int64_t)v;
         break;
       case 'q': o.progress = ASWS_PROGRESS_NONE; break;
+      case 'y': o.yes = 1; break;
       default:
         cli_error("run: unknown or incomplete option '%s' (see 'armsweep help run')",
                   argv[optind - 1]);
