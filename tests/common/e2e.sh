@@ -3,6 +3,7 @@
 # Sets BIN (the armsweep binary), ROOT (the source tree), PY (Debian's python3, which has h5py)
 # and T (a temporary directory removed on exit); skips (exit 77) when the binary is missing.
 # fail MSG: print "FAIL: MSG" and exit 1. need_py MODULE [HINT]: skip unless PY imports MODULE.
+# check RC MSG: ok/FAIL lines, counting failures in $fails.
 BIN=${ASW_BIN:-build/armsweep}
 ROOT=${ASW_ROOT:-.}
 PY=/usr/bin/python3
@@ -13,3 +14,6 @@ need_py() {
 fail() { echo "FAIL: $*"; exit 1; }
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
+# check RC MSG: print "ok: MSG" when RC is 0, else "FAIL: MSG" and count it in $fails.
+fails=0
+check() { if [ "$1" != 0 ]; then echo "FAIL: $2"; fails=$((fails + 1)); else echo "ok: $2"; fi; }

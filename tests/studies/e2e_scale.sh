@@ -9,8 +9,6 @@ set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
 need_py h5py
 [ -x /usr/bin/time ] || { echo "skip: no /usr/bin/time (Debian package time)"; exit 77; }
-fails=0
-check() { if [ "$1" != 0 ]; then echo "FAIL: $2"; fails=$((fails + 1)); else echo "ok: $2"; fi; }
 
 cat > "$T/big.yaml" <<'EOF'
 study: big

@@ -9,8 +9,6 @@ set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
 need_py h5py
 CMP="$PY $ROOT/tests/studies/h5compare.py"
-fails=0
-check() { if [ "$1" != 0 ]; then echo "FAIL: $2"; fails=$((fails + 1)); else echo "ok: $2"; fi; }
 
 # The study of e2e_run (240 cases in 30 shards of 8), with its model file next to it (an input
 # pack must not overwrite).

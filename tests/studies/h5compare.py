@@ -1,15 +1,16 @@
 #!/usr/bin/python3
 """Compare the per-case datasets and tables of two armsweep results files, value by value.
 
-usage: h5compare.py A.h5 B.h5
-Every dataset except the provenance (/provenance, root attributes) must have the same shape,
-type and bytes (NaN patterns included). Exit 0 if identical, 1 otherwise; prints the count.
+usage: h5compare.py A.h5 B.h5 [--skip PREFIX]...
+Every dataset except the provenance (/provenance, root attributes) and those under each PREFIX
+must have the same shape, type and bytes (NaN patterns included). Exit 0 if identical, 1
+otherwise; prints the count.
 """
 import sys
 import h5py
 import numpy as np
 
-SKIP = ("/provenance",)
+SKIP = ["/provenance"]
 
 
 def datasets(f):
@@ -23,7 +24,12 @@ def datasets(f):
 
 
 def main():
-    a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
+    args = sys.argv[1:]
+    while "--skip" in args:
+        i = args.index("--skip")
+        SKIP.append(args[i + 1])
+        del args[i:i + 2]
+    a, b = h5py.File(args[0], "r"), h5py.File(args[1], "r")
     da, db = datasets(a), datasets(b)
     bad = sorted(set(da) ^ set(db))
     for k in bad:
