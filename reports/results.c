@@ -145,19 +145,60 @@ static int shapeOf(hid_t f, const char* path, hsize_t dims[3]) {
 }
 
 // Read a whole numeric dataset of `count` elements as mtype into out. 0 or -1.
+// Whether dataset d is a virtual dataset. Those are read through the run directory's shards
+// (aswr_openRun), never by mapping: a results file standing alone may name any file as a source,
+// and HDF5 reads the sources it cannot open as fill values, without an error.
+static int isVirtual(hid_t d) {
+  hid_t p = H5Dget_create_plist(d);
+  int v = p < 0 || H5Pget_layout(p) == H5D_VIRTUAL;
+  if (p >= 0) H5Pclose(p);
+  return v;
+}
+
 static int readAll(hid_t f, const char* path, hid_t mtype, void* out) {
   hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
   if (d < 0) return -1;
+  if (isVirtual(d)) {
+    H5Dclose(d);
+    return -1;
+  }
   herr_t rc = H5Dread(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out);
   H5Dclose(d);
   return rc < 0 ? -1 : 0;
 }
 
-// Open shard i of a run directory read shard by shard.
+// Longest name list read (muscles, subjects, parameters are far fewer).
+enum { kMaxNames = 1 << 16 };
+
+// At most this many shards stay open between reads: each open HDF5 file holds about 1 MB of
+// metadata cache (and the open-file limit is often 1024).
+enum { kMaxOpenShards = 32 };
+
+// Shard i of a run directory read shard by shard, opened once and kept open (up to
+// kMaxOpenShards; aswr_close closes them). Release with closeShard.
 static hid_t openShard(const aswrResults* r, int64_t i) {
+  if (r->shard_fid && r->shard_fid[i] > 0) return (hid_t)r->shard_fid[i];
   char path[4200];
   snprintf(path, sizeof(path), "%s/shards/shard_%06lld.h5", r->dir, (long long)r->shard_index[i]);
-  return H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f >= 0 && r->shard_fid && r->shard_fid[r->nshard] < kMaxOpenShards) {
+    r->shard_fid[i] = (int64_t)f;
+    r->shard_fid[r->nshard]++;
+  }
+  return f;
+}
+
+static void closeShard(const aswrResults* r, int64_t i, hid_t f) {
+  if (f >= 0 && !(r->shard_fid && r->shard_fid[i] == (int64_t)f)) H5Fclose(f);
+}
+
+// Close every shard kept open.
+static void closeShards(aswrResults* r) {
+  for (int64_t i = 0; r->shard_fid && i < r->nshard; i++) {
+    if (r->shard_fid[i] > 0) H5Fclose((hid_t)r->shard_fid[i]);
+    r->shard_fid[i] = 0;
+  }
+  if (r->shard_fid && r->nshard > 0) r->shard_fid[r->nshard] = 0;
 }
 
 // A per-case dataset ([N] when k == 0, else [N][k]) of N = r->n cases as mtype (rowbytes per
@@ -173,7 +214,7 @@ static int readCaseAll(const aswrResults* r, hid_t f, const char* path, hid_t mt
     int ok = rank == (k ? 2 : 1) && dims[0] == (hsize_t)r->shard_count[i] && (!k || dims[1] == k);
     ok = ok && readAll(sf, path, mtype,
                        (char*)out + (size_t)(r->shard_index[i] * r->shard_cases) * rowbytes) == 0;
-    if (sf >= 0) H5Fclose(sf);
+    closeShard(r, i, sf);
     if (!ok) return -1;
   }
   return 0;
@@ -222,28 +263,35 @@ static char** readStrings(hid_t f, const char* path, int* n, int* code, char* ms
   }
   hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
   hid_t ft = H5Dget_type(d);
-  int isstr = H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0;
+  int isstr = H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0 && !isVirtual(d);
   H5Tclose(ft);
-  if (!isstr) {
+  if (!isstr || dims[0] > kMaxNames) {
     H5Dclose(d);
-    *code = fail(msg, cap, ASWR_EINPUT, "dataset %s is not a variable-length string", path);
+    *code = fail(msg, cap, ASWR_EINPUT,
+                 "dataset %s is not a variable-length string list (of at most %d)", path,
+                 kMaxNames);
     return NULL;
   }
   size_t cnt = (size_t)dims[0];
-  char** raw = calloc(cnt ? cnt : 1, sizeof(char*));
   char** out = calloc(cnt ? cnt : 1, sizeof(char*));
   hid_t t = strType();
-  int ok = raw && out && (cnt == 0 || H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw) >= 0);
+  // One element at a time: HDF5 1.10 leaks the strings it converted when a later element of
+  // the same read fails (a damaged heap), and names are few.
+  hid_t fs = H5Dget_space(d);
+  hsize_t one = 1;
+  hid_t ms = H5Screate_simple(1, &one, NULL);
+  int ok = out != NULL;
   for (size_t i = 0; ok && i < cnt; i++) {
-    out[i] = strdup(raw[i] ? raw[i] : "");
-    if (!out[i]) ok = 0;
+    hsize_t at = i;
+    char* v = NULL;
+    ok = H5Sselect_hyperslab(fs, H5S_SELECT_SET, &at, NULL, &one, NULL) >= 0 &&
+         H5Dread(d, t, ms, fs, H5P_DEFAULT, &v) >= 0;
+    if (ok) out[i] = strdup(v ? v : "");
+    if (ok && !out[i]) ok = 0;
+    if (v) H5Dvlen_reclaim(t, ms, H5P_DEFAULT, &v);
   }
-  if (raw && cnt) {
-    hid_t sp = H5Dget_space(d);
-    H5Dvlen_reclaim(t, sp, H5P_DEFAULT, raw);
-    H5Sclose(sp);
-  }
-  free(raw);
+  H5Sclose(ms);
+  H5Sclose(fs);
   H5Tclose(t);
   H5Dclose(d);
   if (!ok) {
@@ -270,12 +318,17 @@ static char* readScalarString(hid_t f, const char* path) {
     hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
     hid_t t = strType();
     char* v = NULL;
-    if (d >= 0 && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) >= 0 && v) {
+    // One variable-length string, nothing else (a list would be written past &v).
+    hid_t sp = d >= 0 ? H5Dget_space(d) : -1, ft = d >= 0 ? H5Dget_type(d) : -1;
+    const int one = sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1 && ft >= 0 &&
+                    H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0 &&
+                    !isVirtual(d);
+    if (ft >= 0) H5Tclose(ft);
+    if (one && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) >= 0 && v) {
       out = strdup(v);
-      hid_t sp = H5Dget_space(d);
       H5Dvlen_reclaim(t, sp, H5P_DEFAULT, &v);
-      H5Sclose(sp);
     }
+    if (sp >= 0) H5Sclose(sp);
     H5Tclose(t);
     if (d >= 0) H5Dclose(d);
   }
@@ -319,6 +372,8 @@ void aswr_close(aswrResults* r) {
   free(r->clearance);
   free(r->clearance_th);
   free(r->bin_theta);
+  closeShards(r);
+  free(r->shard_fid);
   free(r->shard_index);
   free(r->shard_count);
   memset(r, 0, sizeof(*r));
@@ -451,6 +506,17 @@ static int readCases(aswrResults* r, hid_t f, char* msg, size_t cap) {
   }
   r->n = (int64_t)dims[0];
   hsize_t N = dims[0];
+  if (r->nshard == 0) {
+    hid_t d = H5Dopen2(f, "/cases/status", H5P_DEFAULT);
+    const int v = d < 0 || isVirtual(d);
+    if (d >= 0) H5Dclose(d);
+    if (v) {
+      return fail(msg, cap, ASWR_EINPUT,
+                  "its case datasets map a run's shards (virtual datasets): give the run "
+                  "directory (it is read shard by shard, each one checked), or armsweep pack it "
+                  "into a file of its own");
+    }
+  }
   size_t n1 = (size_t)N ? (size_t)N : 1;
   r->status = malloc(n1);
   r->subj = malloc(n1 * sizeof(int32_t));
@@ -602,7 +668,7 @@ static int openFile(aswrResults* r, const char* path, char* msg, size_t cap) {
   hid_t f = H5Fopen(r->path, H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) {
     int rc = fail(msg, cap, ASWR_EIO, "cannot open '%s' (corrupt, or locked by a writer)", r->path);
-    memset(r, 0, sizeof(*r));
+    aswr_close(r);
     return rc;
   }
   r->fid = (int64_t)f;
@@ -641,6 +707,7 @@ static int openFile(aswrResults* r, const char* path, char* msg, size_t cap) {
     return fail(msg, cap, rc, "'%s': %s", path_copy, sub);
   }
   readEnvelopeAxis(r, f);
+  closeShards(r);  // the table is read; a report reopens the few shards of its best cases
   return ASWR_OK;
 }
 
@@ -657,7 +724,8 @@ int aswr_openRun(aswrResults* r, const char* dir, const aswrShards* sh, const ch
   r->nshard = sh->n;
   r->shard_index = malloc(sizeof(int64_t) * (size_t)(sh->n + 1));
   r->shard_count = malloc(sizeof(int64_t) * (size_t)(sh->n + 1));
-  if (!r->shard_index || !r->shard_count) {
+  r->shard_fid = calloc((size_t)(sh->n + 1), sizeof(int64_t));
+  if (!r->shard_index || !r->shard_count || !r->shard_fid) {
     aswr_close(r);
     return fail(msg, cap, ASWR_EIO, "out of memory");
   }
@@ -756,10 +824,14 @@ static int readSlab(const aswrResults* r, const char* dset, int64_t c, hid_t mty
       one.nshard = 0;
       rc = readSlab(&one, dset, c - sh * r->shard_cases, mtype, out, rank, inner);
     }
-    if (sf >= 0) H5Fclose(sf);
+    closeShard(r, at, sf);
     return rc;
   }
   hid_t d = H5Dopen2(f, dset, H5P_DEFAULT);
+  if (d < 0 || isVirtual(d)) {
+    if (d >= 0) H5Dclose(d);
+    return -1;
+  }
   hid_t sp = H5Dget_space(d);
   hsize_t start[3] = {(hsize_t)c, 0, 0}, count[3] = {1, 1, 1};
   for (int k = 1; k < rank; k++)

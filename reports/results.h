@@ -105,6 +105,7 @@ typedef struct aswrResults_ {
   int64_t nshard, shard_cases;
   int64_t* shard_index;  // [nshard] ascending
   int64_t* shard_count;  // [nshard] cases in each
+  int64_t* shard_fid;    // [nshard + 1] open HDF5 file of each (0: closed); [nshard]: how many
   // "" or what a partial reading leaves out: said on the first line of every output and in
   // every verdict (rank's table and CSV, the report).
   char partial[2048];
@@ -120,10 +121,12 @@ typedef struct aswrShards_ {
   int64_t ncases;       // cases of the run
 } aswrShards;
 
-// Open a results file: `path` is a run directory (its results.h5 is read) or a results file
-// (results.h5 or a packed file). Returns ASWR_OK, ASWR_EIO (missing or unreadable file) or
-// ASWR_EINPUT (an HDF5 file that is not armsweep results, or whose layout is inconsistent);
-// msg says which file and what. On failure *r holds nothing to free.
+// Open a results file standing alone (a packed file, or one made by another program; a run
+// directory or its results.h5 is read with aswr_openRun). Its datasets must be real: virtual
+// datasets (a run's index over its shards) are refused, since HDF5 reads a source it cannot open
+// as fill values without an error. Returns ASWR_OK, ASWR_EIO (missing or unreadable file) or
+// ASWR_EINPUT (an HDF5 file that is not armsweep results, or whose layout is inconsistent, or
+// an index); msg says which file and what. On failure *r holds nothing to free.
 int aswr_open(aswrResults* r, const char* path, char* msg, size_t cap);
 
 // Whether path is a run directory, or the results.h5 of one (a shards/ folder beside it); the

@@ -34,6 +34,7 @@
 #include <unistd.h>
 
 #include "h5io.h"
+#include "screen.h"
 #include "study.h"
 #include "verify.h"
 
@@ -985,9 +986,20 @@ static int lockRunDir(Run* r, aswsRunReport* rep, int* lockfd) {
   return 0;
 }
 
+static int childAttrs(const char* path, const void* arg, char* msg, size_t cap) {
+  int64_t a[3];
+  (void)arg;
+  if (asws_h5ShardAttrs(path, a, NULL, 0) == 0) return 0;
+  snprintf(msg, cap, "'%s' has no shard attributes", path);
+  return 1;
+}
+
 // Shard size of a run from its shards (the manifest is gone): a shard i > 0 starts at i * K;
-// shard 0 alone holds K cases, or all of them. 0 when no shard tells.
+// shard 0 alone holds K cases, or all of them. 0 when no shard tells. No record vouches for
+// the shards now: their attributes are read in a child first (studies/screen.h).
 static int64_t shardSizeFromShards(const char* dir, int64_t ncases) {
+  aswsScreenOpt so;
+  asws_screenDefaults(&so);
   int64_t n = 0, ntmp = 0, k = 0;
   int64_t* ix = asws_listShards(dir, INT64_MAX, &n, &ntmp);
   for (int64_t i = 0; i < n && k <= 0; i++) {
@@ -995,7 +1007,11 @@ static int64_t shardSizeFromShards(const char* dir, int64_t ncases) {
     asws_shardName(name, sizeof(name), ix[i]);
     snprintf(path, sizeof(path), "%s/%s", dir, name);
     int64_t a[3];
-    if (asws_h5ShardAttrs(path, a, NULL, 0) != 0) continue;
+    char msg[600];
+    if (asws_screen(path, childAttrs, NULL, &so, msg, sizeof(msg)) != 0 ||
+        asws_h5ShardAttrs(path, a, NULL, 0) != 0) {
+      continue;
+    }
     if (a[0] > 0 && a[1] > 0 && a[1] % a[0] == 0) k = a[1] / a[0];
     if (a[0] == 0 && a[2] > 0) k = a[2] < ncases ? a[2] : ncases;
   }
@@ -1028,9 +1044,12 @@ static int rebuildManifest(Run* r, aswsRunReport* rep) {
     snprintf(path, sizeof(path), "%s/%s", r->dir, name);
     int64_t a[3], cnt = r->s->ncases - ix[i] * r->K < r->K ? r->s->ncases - ix[i] * r->K : r->K;
     aswsShardInfo info;
-    int ok = ix[i] < r->nshards && asws_h5ShardAttrs(path, a, inputs, sizeof(inputs)) == 0 &&
-             asws_h5CheckShard(path, &cols, ix[i], ix[i] * r->K, cnt, r->s->canon_sha256,
-                               r->s->sha256, ASWS_CHECK_SHAPES, &info, msg, sizeof(msg)) == 0;
+    // No record vouches for these bytes any more: checked in a child first (the screen).
+    int ok = ix[i] < r->nshards &&
+             asws_checkShardScreened(path, &cols, ix[i], ix[i] * r->K, cnt, r->s->canon_sha256,
+                                     r->s->sha256, ASWS_CHECK_SHAPES, NULL, &info, msg,
+                                     sizeof(msg)) == 0 &&
+             asws_h5ShardAttrs(path, a, inputs, sizeof(inputs)) == 0;
     if (ok && strcmp(inputs, r->s->inputs_sha256) != 0) {
       snprintf(msg, sizeof(msg), "its model or CSV inputs differ from this study's");
       ok = 0;

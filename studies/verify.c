@@ -9,6 +9,8 @@
 // portable code of studies/sha256.c that hashes the small study texts).
 #include "verify.h"
 
+#include "screen.h"
+
 #include <cjson/cJSON.h>
 #include <dirent.h>
 #include <errno.h>
@@ -424,6 +426,36 @@ int64_t* asws_listShards(const char* dir, int64_t nshards, int64_t* n, int64_t* 
 //------------------------------------------------------------------------------------------------
 // The check
 
+typedef struct ShardCheck_ {
+  const aswsColumns* cols;
+  int64_t index, first, count;
+  const char *canon, *text_sha;
+  int level;
+} ShardCheck;
+
+static int childCheck(const char* path, const void* arg, char* msg, size_t cap) {
+  const ShardCheck* c = arg;
+  aswsShardInfo info;
+  return asws_h5CheckShard(path, c->cols, c->index, c->first, c->count, c->canon, c->text_sha,
+                           c->level, &info, msg, cap) == 0 ? 0 : 1;
+}
+
+int asws_checkShardScreened(const char* path, const aswsColumns* cols, int64_t index,
+                            int64_t first, int64_t count, const char* canon, const char* text_sha,
+                            int level, const struct aswsScreenOpt_* o, aswsShardInfo* info,
+                            char* msg, size_t cap) {
+  ShardCheck c = {cols, index, first, count, canon, text_sha, level};
+  aswsScreenOpt dflt;
+  if (!o) {
+    asws_screenDefaults(&dflt);
+    o = &dflt;
+  }
+  memset(info, 0, sizeof(*info));
+  if (asws_screen(path, childCheck, &c, o, msg, cap) != 0) return -1;
+  return asws_h5CheckShard(path, cols, index, first, count, canon, text_sha, level, info, msg,
+                           cap);
+}
+
 int asws_runLockHeld(const char* dir, char* owner, size_t cap) {
   char path[4200];
   snprintf(path, sizeof(path), "%s/.lock", dir);
@@ -506,9 +538,16 @@ static void checkShard(const char* dir, const aswsManifest* m, int level, int pr
   if (!s->recorded && level < ASWS_CHECK_CRC) level = ASWS_CHECK_CRC;
   if (level >= 0) {
     aswsShardInfo info;
-    if (asws_h5CheckShard(path, &m->cols, s->index, s->index * m->shard_cases, s->count,
-                          m->canon_sha256, m->study_sha256, level, &info, msg,
-                          sizeof(msg)) != 0) {
+    // Bytes a record vouches for are the writer's; others are read in a child first.
+    const int rd = s->recorded
+                       ? asws_h5CheckShard(path, &m->cols, s->index, s->index * m->shard_cases,
+                                           s->count, m->canon_sha256, m->study_sha256, level,
+                                           &info, msg, sizeof(msg))
+                       : asws_checkShardScreened(path, &m->cols, s->index,
+                                                 s->index * m->shard_cases, s->count,
+                                                 m->canon_sha256, m->study_sha256, level, NULL,
+                                                 &info, msg, sizeof(msg));
+    if (rd != 0) {
       s->state = ASWS_SH_DAMAGED;
       snprintf(s->why, sizeof(s->why), "%s", msg);
       return;

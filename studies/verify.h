@@ -54,6 +54,15 @@ int asws_fileDigest(const char* path, int64_t* bytes, char hex[65], char* msg, s
 // here, from the file as it is on disk). 0, or -1 with msg.
 int asws_publish(const char* dir, aswsPub* p, char* msg, size_t cap);
 
+struct aswsScreenOpt_;
+
+// asws_h5CheckShard on a shard no record vouches for: first in a child process (studies/screen.h,
+// o NULL: the defaults), then here. Returns 0 (info filled) or -1 with msg.
+int asws_checkShardScreened(const char* path, const aswsColumns* cols, int64_t index,
+                            int64_t first, int64_t count, const char* canon, const char* text_sha,
+                            int level, const struct aswsScreenOpt_* o, aswsShardInfo* info,
+                            char* msg, size_t cap);
+
 // What asws_checkRun found for one shard.
 enum {
   ASWS_SH_COMPLETE = 0,  // recorded, unchanged, every case done

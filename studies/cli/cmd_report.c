@@ -3,12 +3,14 @@
 // Both read a results file only (reports/): a run directory's results.h5, or a packed file.
 #include <errno.h>
 #include <stdio.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 #include "rank.h"
 #include "report.h"
+#include "screen.h"
 #include "verify.h"
 
 const char cmd_rank_usage[] =
@@ -116,9 +118,50 @@ static int openRun(const char* cmd, aswrResults* r, const char* dir, int partial
   return code;
 }
 
-// Open the results; map reader errors to exit codes. A results file standing alone (packed, or
-// made by another program) is complete when no case is "not run"; an incomplete one is refused
-// (exit 2) unless partial.
+// A command on a results file standing alone (packed, or made by another program): no record
+// vouches for its bytes, and libhdf5 1.10.8 crashes, hangs or reads out of bounds on some
+// damaged files (studies/screen.h), so the whole command runs in a child process with a time
+// and a memory limit, and this process only reports how it ended. Set in that child.
+static int g_screened = 0;
+
+typedef struct Command_ {
+  int (*run)(int, char**);
+  int argc;
+  char** argv;
+} Command;
+
+static int childCommand(const char* path, const void* arg, char* msg, size_t cap) {
+  const Command* c = arg;
+  (void)path;
+  (void)msg;
+  (void)cap;
+  g_screened = 1;
+  int rc = c->run(c->argc, c->argv);
+  fflush(stdout);
+  fflush(stderr);
+  return rc;
+}
+
+// Whether the command must run screened: its input is a file standing alone, and this is not
+// the child already. Then *rc is the command's exit code (or 2 when the child failed).
+static int screened(const char* cmd, const char* path, int (*run)(int, char**), int argc,
+                    char** argv, int* rc) {
+  char dir[4200];
+  if (g_screened || aswr_runDir(path, dir, sizeof(dir))) return 0;
+  aswsScreenOpt so;
+  asws_screenDefaults(&so);
+  const Command c = {run, argc, argv};
+  char msg[2100];
+  *rc = asws_screen(path, childCommand, &c, &so, msg, sizeof(msg));
+  if (*rc < 0) {
+    cli_error("%s: %s", cmd, msg);
+    *rc = CLI_EXIT_IO;
+  }
+  return 1;
+}
+
+// Open the results; map reader errors to exit codes. A results file standing alone is complete
+// when no case is "not run"; an incomplete one is refused (exit 2) unless partial.
 static int openResults(const char* cmd, aswrResults* r, const char* path, int partial) {
   char msg[4600], dir[4200];
   if (aswr_runDir(path, dir, sizeof(dir))) return openRun(cmd, r, dir, partial);
@@ -233,8 +276,10 @@ int cmd_rank(int argc, char** argv) {
   if (parseRank(argc, argv, &a) != 0) return CLI_EXIT_USAGE;
   int key = a.by ? aswr_keyParse(a.by) : ASWR_BY_DEMAND;
   if (key < 0) return badKey("rank", a.by);
+  int rc;
+  if (screened("rank", a.out_dir, cmd_rank, argc, argv, &rc)) return rc;
   aswrResults r;
-  int rc = openResults("rank", &r, a.out_dir, a.partial);
+  rc = openResults("rank", &r, a.out_dir, a.partial);
   if (rc != CLI_EXIT_OK) return rc;
   char msg[1024];
   int only = -1;
@@ -351,8 +396,10 @@ int cmd_report(int argc, char** argv) {
     if (k < 0) return badKey("report", by);
     opt.key = (aswrKey)k;
   }
+  int rc;
+  if (screened("report", in, cmd_report, argc, argv, &rc)) return rc;
   aswrResults r;
-  int rc = openResults("report", &r, in, partial);
+  rc = openResults("report", &r, in, partial);
   if (rc != CLI_EXIT_OK) return rc;
   char msg[1024];
   if (subject && (opt.subject = findSubject("report", &r, subject)) < 0) {

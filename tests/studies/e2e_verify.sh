@@ -4,7 +4,8 @@
 # they go on and say so on their first line; a resume recomputes the damaged shard and gives
 # the results of the undamaged run. pack never writes into the run directory or over one of its
 # inputs, and a shard with more cases than the run's (the old heap overflow) is refused, also
-# when it has no record. Exit 0 pass, 77 skip, else fail.
+# when it has no record; HDF5 files on which libhdf5 fails end with a message, not a crash.
+# Exit 0 pass, 77 skip, else fail.
 set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
 need_py h5py
@@ -117,6 +118,28 @@ ln -s "$T/ok/results.h5" "$T/link.h5"
 reader 1 "inside the run directory" "" -- pack "$T/ok" "$T/link.h5"
 reader 0 "" "" -- pack "$T/ok" "$T/fine.h5"
 $CMP "$T/ok/results.h5" "$T/fine.h5" > /dev/null; check $? "the packed copy holds the run's results"
+
+# HDF5 files on which libhdf5 1.10.8 crashes, hangs or asks for gigabytes (the fuzzers'
+# findings, tests/fuzz/regress): rank and report of such a file standing alone, and a run whose
+# unrecorded shard is such a file, end with a message (exit 1 or 2), never a signal or a hang
+# (the screen, studies/screen.h, here with a time limit of 3 s).
+for f in "$ROOT"/tests/fuzz/regress/results_*.h5; do
+  cp "$f" "$T/hostile.h5"
+  for cmd in "rank $T/hostile.h5 --partial --no-store" "report $T/hostile.h5 --partial -o $T/h.md --format md"; do
+    ARMSWEEP_SCREEN_SECONDS=3 timeout 120 "$BIN" $cmd > /dev/null 2> "$T/err.txt"; rc=$?
+    { [ "$rc" = 1 ] || [ "$rc" = 2 ]; } && [ -s "$T/err.txt" ]; check $? "$(basename "$f"): ${cmd%% *} ends with a message (exit $rc): $(head -c 160 "$T/err.txt")"
+  done
+done
+for f in "$ROOT"/tests/fuzz/regress/shard_*.h5; do
+  D=$T/hostile_run
+  rm -rf "$D"; cp -r "$T/ok" "$D"
+  cp "$f" "$D/$SH"
+  grep -v '"shard":3,' "$T/ok/published.jsonl" > "$D/published.jsonl"
+  for cmd in "info $D" "rank $D --no-store" "pack $D $T/h.h5"; do
+    ARMSWEEP_SCREEN_SECONDS=3 timeout 120 "$BIN" $cmd > "$T/out.txt" 2> "$T/err.txt"; rc=$?
+    [ "$rc" = 2 ] && grep -q "shard_000003.h5" "$T/err.txt" "$T/out.txt"; check $? "unrecorded $(basename "$f"): ${cmd%% *} exits 2 naming the shard (exit $rc)"
+  done
+done
 
 echo "e2e_verify: $fails failure(s)"
 [ "$fails" = 0 ]
