@@ -3,9 +3,11 @@
 // Layout and reasons: docs/hdf5.md. Each shard is written in one go from memory (every chunk
 // written once, complete), to a .tmp name, then closed, fsynced and renamed: a killed writer
 // leaves either a complete published shard or a .tmp that a resume deletes. results.h5 maps
-// every per-case dataset of every shard with a virtual dataset; shards not yet written read as
-// the fill values (status 0 = not run). Debian's HDF5 1.10 uses the 1.8 API mapping: only
-// calls whose 1.8 and 1.10 signatures agree (or versioned names) are used here.
+// every per-case dataset of every shard that exists with a virtual dataset (its size follows the
+// work done, not the study); other shards read as the fill values (status 0 = not run). Reads
+// of a shard are bounded by the shapes the run's columns give (asws_h5ReadColumn), never by
+// the file alone. Debian's HDF5 1.10 uses the 1.8 API mapping: only calls whose 1.8 and 1.10
+// signatures agree (or versioned names) are used here.
 #include "h5io.h"
 
 #include <errno.h>

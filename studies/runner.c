@@ -1,10 +1,12 @@
 // runner.c: `armsweep run`: cases in parallel, one writer thread, shards, resume, signals.
 //
 // Design (docs/hdf5.md, "Crash safety and resume"):
-//  - The run directory holds manifest.json (the study's hash, case count, shard size; written
-//    once, atomically), study.yaml (the study verbatim), shards/shard_NNNNNN.h5 (immutable
-//    once published), results.h5 (virtual datasets over the shards), run_status.json and
-//    sessions.jsonl. A lock file keeps two runs out of one directory.
+//  - The run directory holds manifest.json (the study's hashes, case count, shard size, the
+//    columns; written once, atomically), study.yaml (the study verbatim),
+//    shards/shard_NNNNNN.h5 (immutable once published), published.jsonl (each published file's
+//    size, SHA-256 and counts, appended after its rename), results.h5 (virtual datasets over the
+//    shards that exist), run_status.json and sessions.jsonl. A lock file keeps two runs out of
+//    one directory and says which armsweep holds it.
 //  - Cases are handed out by an OpenMP loop with dynamic scheduling over the pending shards.
 //    A worker computes a case into its own record (no allocation per case or frame) and copies
 //    it into the buffer of its shard; the first worker to finish a shard's last case queues it.
@@ -13,8 +15,10 @@
 //  - SIGINT/SIGTERM/SIGUSR1/SIGHUP: stop handing out cases, finish those in flight, write the
 //    unfinished shards as partial shards (their missing cases have status 0), rebuild
 //    results.h5, exit 128 + signal. A second signal exits at once; published shards are intact.
-//  - Resume: published complete shards are skipped; a partial shard's finished cases (CRC
-//    checked) are kept and merged into the new shard; .tmp files are deleted, never trusted.
+//  - Resume: every shard is verified against its record first (verify.c); damaged ones are set
+//    aside as .bad; published complete shards are skipped; a partial shard's finished cases
+//    (CRC checked) are kept and merged into the new shard; .tmp files are deleted, never trusted.
+//    Start-up costs follow the work: the files present and the shards of this session's cases.
 #include <cjson/cJSON.h>
 #include <hdf5.h>
 #include <dirent.h>

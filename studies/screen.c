@@ -25,6 +25,17 @@ void asws_screenDefaults(aswsScreenOpt* o) {
   o->memory_bytes = ram > 4e9 ? ram : 4e9;
 }
 
+// The address space this process has mapped [bytes] (0 if unknown).
+static double addressSpace(void) {
+  FILE* f = fopen("/proc/self/statm", "r");
+  long pages = 0;
+  if (f) {
+    if (fscanf(f, "%ld", &pages) != 1) pages = 0;
+    fclose(f);
+  }
+  return (double)pages * (double)sysconf(_SC_PAGESIZE);
+}
+
 int asws_screen(const char* path, aswsScreenFn fn, const void* arg, const aswsScreenOpt* o,
                 char* msg, size_t cap) {
   double seconds = o ? o->seconds : 0;
@@ -52,7 +63,10 @@ int asws_screen(const char* path, aswsScreenFn fn, const void* arg, const aswsSc
     close(fd[0]);
     if (o && o->child_setup) o->child_setup();
     if (o && o->memory_bytes > 0) {
-      struct rlimit rl = {(rlim_t)o->memory_bytes, (rlim_t)o->memory_bytes};
+      // On top of the address space already mapped (a sanitizer's shadow reserves terabytes).
+      struct rlimit rl;
+      const double lim = addressSpace() + o->memory_bytes;
+      rl.rlim_cur = rl.rlim_max = lim < 9e18 ? (rlim_t)lim : RLIM_INFINITY;
       setrlimit(RLIMIT_AS, &rl);
     }
     if (seconds > 0) alarm((unsigned)ceil(seconds));

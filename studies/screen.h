@@ -22,7 +22,7 @@ typedef int (*aswsScreenFn)(const char* path, const void* arg, char* msg, size_t
 
 typedef struct aswsScreenOpt_ {
   double seconds;       // time limit of the child [s] (0: none; < 0: 30 s + 1 s per 10 MB)
-  double memory_bytes;  // address-space limit of the child (<= 0: none)
+  double memory_bytes;  // address space the child may map beyond what is mapped (<= 0: no limit)
   // Called first in the child (NULL: nothing); tests/fuzz sets its classifier there.
   void (*child_setup)(void);
   int* status;  // nullable: the child's exit status (or 128 + signal) is stored there

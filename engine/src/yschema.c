@@ -322,6 +322,12 @@ static bool isBreakOrEnd(const unsigned char* s, size_t i, size_t n) {
   return i >= n || s[i] == '\n' || s[i] == '\r';
 }
 
+// Whether s[i] ends a line: '\n', or a '\r' not followed by '\n' (YAML breaks lines at a lone CR
+// too; "? key" after one is an explicit key for libfyaml, found by the fuzzer).
+static bool endsLine(const unsigned char* s, size_t i, size_t n) {
+  return s[i] == '\n' || (s[i] == '\r' && !(i + 1 < n && s[i + 1] == '\n'));
+}
+
 static bool screenExplicitKeys(ysCtx* c, const unsigned char* s, size_t n) {
   int line = 1, col = 1;
   size_t i = 0;
@@ -342,7 +348,7 @@ static bool screenExplicitKeys(ysCtx* c, const unsigned char* s, size_t n) {
       while (j < n && s[j] == ' ')
         j++, ind++;
       if (isBreakOrEnd(s, j, n) || ind > blockAbove) {
-        while (i < n && s[i] != '\n')
+        while (i < n && !endsLine(s, i, n))
           i++;
         if (i < n) i++;
         line++;
@@ -368,7 +374,7 @@ static bool screenExplicitKeys(ysCtx* c, const unsigned char* s, size_t n) {
     } else if (ch == '\n' || ch == '\r' || isBlank(ch)) {
       // Blanks keep the state; line breaks are handled below.
     } else if (ch == '#' && (col == 1 || isBlank(s[i - 1]))) {
-      while (i < n && s[i] != '\n')
+      while (i < n && !endsLine(s, i, n))
         i++;
       continue;
     } else if (atNode) {
@@ -415,7 +421,7 @@ static bool screenExplicitKeys(ysCtx* c, const unsigned char* s, size_t n) {
       if (!blockPending) nodeCol = col - 1;
     }
     if (ch == ' ' && lineStart && col - 1 == indent) indent++;
-    if (ch == '\n') {
+    if (endsLine(s, i, n)) {
       line++;
       col = 1;
       indent = 0;

@@ -18,8 +18,9 @@ LIBS="$(pkg-config --libs hdf5-serial nlopt libfyaml libcjson libcrypto) -lhdf5_
 CFLAGS="-std=c11 -D_XOPEN_SOURCE=700 -g -O1 -fopenmp -fsanitize=address,undefined,fuzzer \
   -fno-omit-frame-pointer -Iengine/include -Igeometry -Istudies -Ireports \
   $(pkg-config --cflags hdf5-serial libcjson)"
-targets="fuzz_study fuzz_model fuzz_shard fuzz_results"
-per=$(( SECONDS_ALL / 4 )); [ "$per" -ge 1 ] || per=1
+# FUZZ_TARGETS chooses some (e.g. FUZZ_TARGETS="fuzz_shard fuzz_results"); SECONDS is shared out.
+targets=${FUZZ_TARGETS:-"fuzz_study fuzz_model fuzz_shard fuzz_results"}
+per=$(( SECONDS_ALL / $(wc -w <<<"$targets") )); [ "$per" -ge 1 ] || per=1
 for t in $targets; do
   # Link with clang++: the library holds the C++ geometry shim, whose UBSan checks (vptr)
   # need the sanitizers' C++ runtime.

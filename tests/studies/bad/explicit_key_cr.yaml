@@ -1,0 +1,1 @@
+study: cr? a: 1
