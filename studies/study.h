@@ -126,7 +126,16 @@ typedef struct aswsStudy_ {
   char* text;       // the file verbatim (owned), len bytes, NUL-terminated
   size_t len;
   char sha256[65];         // SHA-256 of text, lowercase hex
+  // SHA-256 of the parsed document in a normal form (each top-level key but run_limits, as
+  // one-line JSON: comments, layout and quoting do not count; docs/study-format.md). A resume
+  // compares this one, so an edit of comments alone continues the run.
+  char canon_sha256[65];
   char inputs_sha256[65];  // SHA-256 over the model and CSV files the study uses
+  // The input files the study read (models, CSV, cockpit mesh), resolved; owned.
+  int ninputs;
+  char** inputs;
+  // run_limits (docs/study-format.md): what `armsweep run` starts without --yes; 0: defaults.
+  double limit_time_h, limit_disk_gb;
   uint64_t seed;
   char model_note[256];    // "" or a note that a fallback model is used
 
@@ -276,6 +285,50 @@ int asws_outputPos(const aswsStudy* s, int id);
 int asws_outputIndex(const aswsStudy* s, const char* path);
 
 //------------------------------------------------------------------------------------------------
+// Estimates of a run before it starts (studies/estimate.c, docs/cli.md `check`).
+
+// Upper bound of the cost of a frame on one thread [s]: about 40 times the cost of the paper's
+// case and 4 times the dearest frames measured (the weakest profiles of studies/overnight.yaml
+// on a loaded machine). `run` times a sample of cases only when the bound could exceed the time
+// limit.
+#define ASWS_FRAME_COST_BOUND 2e-3
+// What `run` starts without --yes (the study's run_limits change them).
+enum { ASWS_DEFAULT_TIME_H = 72, ASWS_DEFAULT_DISK_GB = 500 };
+
+typedef struct aswsEstimate_ {
+  int64_t cases;             // cases to compute
+  int64_t shard_cases, nshards;
+  int threads;
+  double record_bytes;       // bytes of one case record in memory
+  double frames_per_case;    // mean frames
+  int sampled;               // cases timed (0: the figures are upper bounds)
+  double s_per_case, s_per_frame;  // measured on one thread (sampled)
+  double time_s;             // computing time on `threads` threads
+  double bytes_per_case;     // stored per case (compressed when sampled)
+  double disk_bytes;         // shards of these cases, with their HDF5 metadata
+  double memory_bytes;       // peak resident memory of the run
+} aswsEstimate;
+
+// The automatic shard size (docs/hdf5.md): the smallest power of two >= 8 giving at most 32
+// shards, up to 4096, and at most 64 MiB of records.
+int asws_autoShardCases(const aswsStudy* s, size_t rec_bytes);
+
+// Estimate a run of `cases` cases on `threads` threads (<= 0: all cores) with shards of
+// shard_cases (<= 0: automatic). sample_s > 0: time up to 8 cases spread over [0, cases) for
+// about that long (at least one); otherwise upper bounds. Returns ASW_OK or ASW_ERR_NOMEM.
+aswStatus asws_estimate(const aswsStudy* s, int64_t cases, int threads, int64_t shard_cases,
+                        double sample_s, aswsEstimate* e);
+
+// The estimate's time, disk and memory in words ("3.2 h", "41.0 GB", ...), cap bytes each.
+void asws_estimateText(const aswsEstimate* e, char* time, char* disk, char* mem, size_t cap);
+
+// Whether `run` may start: 0, or 1 with msg when the estimate exceeds the time or disk limit
+// (run_limits or the defaults), the free space where out_dir is (NULL: not checked) or the
+// machine's memory.
+int asws_checkLimits(const aswsStudy* s, const aswsEstimate* e, const char* out_dir, char* msg,
+                     size_t cap);
+
+//------------------------------------------------------------------------------------------------
 // Running a study (studies/runner.c).
 
 enum { ASWS_PROGRESS_AUTO = 0, ASWS_PROGRESS_BAR, ASWS_PROGRESS_PLAIN, ASWS_PROGRESS_NONE };
@@ -293,6 +346,7 @@ typedef struct aswsRunOptions_ {
   // cases, those in flight finished and written, exit 128 + signal. The library installs no
   // handler (the command line does, before any file exists).
   const volatile sig_atomic_t* stop;
+  int yes;                // start even when the estimate exceeds a limit (asws_checkLimits)
   const char* command_line;
 } aswsRunOptions;
 
@@ -333,11 +387,14 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep);
 aswStatus asws_loadRunStudy(aswsStudy* s, const char* out_dir, const char* models_dir,
                             aswError* err);
 
-// `armsweep info`: print what OUT holds and how complete it is. verify: check every case's
-// CRC32. Returns an exit code.
-int asws_info(const char* out_dir, int verify, FILE* out);
+// `armsweep info`: print what OUT holds and how complete it is, every shard checked against
+// its record (verify.h). verify: also check every case's CRC-32. partial: damaged shards are
+// reported on the first line instead of failing. Returns an exit code (2: something damaged).
+int asws_info(const char* out_dir, int verify, int partial, FILE* out);
 
-// `armsweep pack`: one self-contained HDF5 file from a run directory. Returns an exit code.
-int asws_pack(const char* out_dir, const char* file, FILE* msg);
+// `armsweep pack`: one self-contained HDF5 file from a run directory (its verified shards;
+// refused when the run is damaged or incomplete unless partial, and when the file would be
+// inside the run directory or one of its inputs). Returns an exit code.
+int asws_pack(const char* out_dir, const char* file, int partial, FILE* msg);
 
 #endif  // ASW_STUDY_H
