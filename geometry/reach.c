@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "armsweep_units.h"
+
 // Halton bases per sampled coordinate: the smallest primes go to the coordinates that move P the
 // most (shoulder flexion, adduction, elbow), where the low-discrepancy projections are best.
 static const unsigned kBase[ASWG_REACH_NCOORD] = {2, 7, 3, 5, 17, 11, 13};
@@ -162,7 +164,7 @@ aswStatus aswg_reachEnvelopeSide(aswgEnvelope** out, const aswModel* m, size_t n
       return asw_setError(err, ASW_ERR_INVALID,
                   "aswg_reachEnvelope: error: model '%s': alpha%d limits %.6g..%.6g deg (must be "
                   "finite, min <= max)",
-                  name, a + 1, lo * 180 / M_PI, hi * 180 / M_PI);
+                  name, a + 1, aswu_toDeg(lo), aswu_toDeg(hi));
     }
   }
 

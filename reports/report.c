@@ -17,6 +17,7 @@
 #include <time.h>
 
 #include "armsweep_io.h"
+#include "schema.h"
 #include "svg.h"
 
 // Plain names of the case parameters (docs/study-format.md); task = property of the manoeuvre
@@ -299,10 +300,20 @@ static void writeSummary(Rep* R) {
                "with a steering capacity at least the torque the wheel requires (margin not "
                "negative), the knob in reach and (where the results hold it) no contact with the "
                "cockpit. The best such layout is shown. FAIL: no layout does; the closest one is "
-               "shown with the reason.",
+               "shown with the reason. The verdict is for the profile's mean strength.",
                1);
+  const int low = r->margin_low != NULL;
+  if (low) {
+    aswr_docPara(R->d,
+                 "Strength varies between people with the same profile. The two columns \"at "
+                 "mean \xe2\x88\x92 1 SD\" are the same layout for a weaker person of the profile: "
+                 "every muscle force reduced by the profile's SD (The subjects): the smallest "
+                 "capacity margin then, and whether the layout still passes. A layout that "
+                 "passes at the mean and fails there suits only the stronger part of the group.",
+                 1);
+  }
   aswrTable t;
-  int ncol = 1 + R->ntask + 1 + R->nlay + 5;
+  int ncol = 1 + R->ntask + 1 + R->nlay + 5 + 2 * low;
   aswr_tableInit(&t, "summary", "Verdict per subject", ncol);
   t.rowhead = 1;
   int j = 0;
@@ -311,7 +322,7 @@ static void writeSummary(Rep* R) {
     ParamName p = paramName(r, R->task[i]);
     head(&t, j++, p.plain, p.unit);
   }
-  head(&t, j++, "verdict", NULL);
+  head(&t, j++, "verdict (mean strength)", NULL);
   for (int i = 0; i < R->nlay; i++) {
     ParamName p = paramName(r, R->lay[i]);
     head(&t, j++, p.plain, p.unit);
@@ -319,6 +330,10 @@ static void writeSummary(Rep* R) {
   head(&t, j++, "peak demand", "%");
   head(&t, j++, "smallest capacity margin", "N\xc2\xb7m");
   head(&t, j++, "at wheel angle", "\xc2\xb0");
+  if (low) {
+    head(&t, j++, "margin at mean \xe2\x88\x92 1 SD", "N\xc2\xb7m");
+    head(&t, j++, "verdict at mean \xe2\x88\x92 1 SD", NULL);
+  }
   head(&t, j++, "case", NULL);
   head(&t, j++, "why not usable", NULL);
   for (int s = 0; s < r->nsub; s++) {
@@ -346,15 +361,38 @@ static void writeSummary(Rep* R) {
         j++;
       }
       if (c >= 0) {
-        aswr_cellNum(&row[j++], r->demand[c] * 100, 1, "/metrics/demand_peak", c, -1, 100);
-        aswr_cellNum(&row[j++], r->margin[c], 2, "/metrics/margin_min_Nm", c, -1, 1);
-        aswr_cellNum(&row[j++], r->margin_th[c], 0, "/metrics/margin_min_theta_deg", c, -1, 1);
-        aswr_cellNum(&row[j++], (double)c, 0, "/cases/case_id", c, -1, 1);
-        char why[200] = "";
+        aswr_cellNum(&row[j++], r->demand[c] * 100, 1, ASWS_PATH(DEM), c, -1, 100);
+        aswr_cellNum(&row[j++], r->margin[c], 2, ASWS_PATH(MARGIN), c, -1, 1);
+        aswr_cellNum(&row[j++], r->margin_th[c], 0, ASWS_PATH(MARGIN_TH), c, -1, 1);
+        if (low) {
+          const double ml = r->margin_low[c];
+          aswr_cellNum(&row[j++], ml, 2, ASWS_PATH(MARGIN_LOW), c, -1, 1);
+          // The same layout for the weaker person: it passes at mean - 1 SD when it passes at
+          // the mean and keeps a non-negative margin with the reduced forces.
+          const int pass_low = pass && isfinite(ml) && ml >= 0;
+          if (pass || isfinite(ml)) {
+            aswr_cellText(&row[j], "%s%s", pass_low ? "PASS" : "FAIL",
+                          pass && !pass_low ? " (capacity below the torque)" : "");
+            snprintf(row[j].cls, sizeof(row[j].cls), "%s", pass_low ? "pass" : "fail");
+          }
+          j++;
+        }
+        aswr_cellNum(&row[j++], (double)c, 0, ASWS_PATH(CASE), c, -1, 1);
+        char why[400] = "";
         if (!pass) aswr_reasonWords(why, sizeof(why), R->rk.excl[c]);
+        // Over capacity with a margin that is not negative: the largest torque suffices, so the
+        // required torque lies below the smallest one the arm can produce (the torques the
+        // muscles can balance form an interval): the arm's weight turns the wheel harder than
+        // the setting resists and cannot be held back.
+        if (!pass && (R->rk.excl[c] & ASWR_X_CAPACITY) && r->margin[c] >= 0) {
+          size_t n = strlen(why);
+          snprintf(why + n, sizeof(why) - n,
+                   " (the arm cannot hold the wheel back: the smallest torque it can apply is "
+                   "above the setting's)");
+        }
         aswr_cellText(&row[j++], "%s", why);
       } else {
-        aswr_cellText(&row[j + 4], "no case of this subject was run");
+        aswr_cellText(&row[j + 4 + 2 * low], "no case of this subject was run");
       }
     }
   }
@@ -537,6 +575,13 @@ static void writeSubjects(Rep* R) {
       snprintf(p + len, sizeof(p) - len, "%s",
                any ? "; every other muscle at full strength." : " Every muscle at full strength.");
     }
+    if (r->strength_sd) {
+      len = strlen(p);
+      snprintf(p + len, sizeof(p) - len,
+               " Strength varies between people with this profile by %.0f %% (one SD, from the "
+               "profile's source: docs/profiles.md).",
+               r->strength_sd[s] * 100);
+    }
     aswr_docPara(R->d, p, 1);
   }
   if (r->amin_deg && r->amax_deg) {
@@ -618,17 +663,17 @@ static void bestTable(Rep* R, int s, const int64_t* cs, int nc, int usable) {
       paramCell(&row[j++], R, c, R->task[k]);
     for (int k = 0; k < R->nlay; k++)
       paramCell(&row[j++], R, c, R->lay[k]);
-    aswr_cellNum(&row[j++], r->demand[c] * 100, 1, "/metrics/demand_peak", c, -1, 100);
-    aswr_cellNum(&row[j++], r->demand_th[c], 0, "/metrics/demand_peak_theta_deg", c, -1, 1);
-    aswr_cellNum(&row[j++], r->margin[c], 2, "/metrics/margin_min_Nm", c, -1, 1);
-    aswr_cellNum(&row[j++], r->margin_th[c], 0, "/metrics/margin_min_theta_deg", c, -1, 1);
-    aswr_cellNum(&row[j++], r->H_peak[c], 3, "/metrics/H_peak", c, -1, 1);
+    aswr_cellNum(&row[j++], r->demand[c] * 100, 1, ASWS_PATH(DEM), c, -1, 100);
+    aswr_cellNum(&row[j++], r->demand_th[c], 0, ASWS_PATH(DEM_TH), c, -1, 1);
+    aswr_cellNum(&row[j++], r->margin[c], 2, ASWS_PATH(MARGIN), c, -1, 1);
+    aswr_cellNum(&row[j++], r->margin_th[c], 0, ASWS_PATH(MARGIN_TH), c, -1, 1);
+    aswr_cellNum(&row[j++], r->H_peak[c], 3, ASWS_PATH(HPEAK), c, -1, 1);
     int jm;
     double fm = aswr_reactionMax(r, c, &jm);
-    aswr_cellNum(&row[j++], fm, 1, "/metrics/reaction_force_peak_N", c, jm < 0 ? 0 : jm, 1);
+    aswr_cellNum(&row[j++], fm, 1, ASWS_PATH(RF), c, jm < 0 ? 0 : jm, 1);
     aswr_cellNum(&row[j++], r->fcount[(size_t)c * ASWR_NFS + ASWR_FS_JOINT_LIMIT], 0,
-                 "/cases/frame_status_count", c, ASWR_FS_JOINT_LIMIT, 1);
-    aswr_cellNum(&row[j++], (double)c, 0, "/cases/case_id", c, -1, 1);
+                 ASWS_PATH(FSTATUS), c, ASWR_FS_JOINT_LIMIT, 1);
+    aswr_cellNum(&row[j++], (double)c, 0, ASWS_PATH(CASE), c, -1, 1);
     if (!usable) {
       char why[200];
       aswr_reasonWords(why, sizeof(why), R->rk.excl[c]);
@@ -673,11 +718,11 @@ static void passFail(Rep* R, int s) {
                   r->partial[0] ? " (partial reading)" : "");
     snprintf(row[j].cls, sizeof(row[j].cls), "%s", pass ? "pass" : "fail");
     j++;
-    aswr_cellNum(&row[j++], r->torque_req[c], 2, "/metrics/torque_required_peak_Nm", c, -1, 1);
-    aswr_cellNum(&row[j++], r->margin[c], 2, "/metrics/margin_min_Nm", c, -1, 1);
-    aswr_cellNum(&row[j++], r->margin_th[c], 0, "/metrics/margin_min_theta_deg", c, -1, 1);
-    aswr_cellNum(&row[j++], r->demand[c] * 100, 1, "/metrics/demand_peak", c, -1, 100);
-    aswr_cellNum(&row[j++], (double)c, 0, "/cases/case_id", c, -1, 1);
+    aswr_cellNum(&row[j++], r->torque_req[c], 2, ASWS_PATH(TORQUE), c, -1, 1);
+    aswr_cellNum(&row[j++], r->margin[c], 2, ASWS_PATH(MARGIN), c, -1, 1);
+    aswr_cellNum(&row[j++], r->margin_th[c], 0, ASWS_PATH(MARGIN_TH), c, -1, 1);
+    aswr_cellNum(&row[j++], r->demand[c] * 100, 1, ASWS_PATH(DEM), c, -1, 100);
+    aswr_cellNum(&row[j++], (double)c, 0, ASWS_PATH(CASE), c, -1, 1);
     char why[200] = "";
     if (!pass) aswr_reasonWords(why, sizeof(why), R->rk.excl[c]);
     aswr_cellText(&row[j++], "%s", why);
@@ -704,10 +749,10 @@ static void jointTable(Rep* R, int64_t c) {
     if (!row) break;
     size_t q = (size_t)c * ASWR_NJOINT + (size_t)jn;
     aswr_cellText(&row[0], "%s", kJointPlain[jn]);
-    aswr_cellNum(&row[1], r->rf[q], 1, "/metrics/reaction_force_peak_N", c, jn, 1);
-    aswr_cellNum(&row[2], r->rf_th[q], 0, "/metrics/reaction_force_peak_theta_deg", c, jn, 1);
-    aswr_cellNum(&row[3], r->rm[q], 2, "/metrics/reaction_moment_peak_Nm", c, jn, 1);
-    aswr_cellNum(&row[4], r->rm_th[q], 0, "/metrics/reaction_moment_peak_theta_deg", c, jn, 1);
+    aswr_cellNum(&row[1], r->rf[q], 1, ASWS_PATH(RF), c, jn, 1);
+    aswr_cellNum(&row[2], r->rf_th[q], 0, ASWS_PATH(RF_TH), c, jn, 1);
+    aswr_cellNum(&row[3], r->rm[q], 2, ASWS_PATH(RM), c, jn, 1);
+    aswr_cellNum(&row[4], r->rm_th[q], 0, ASWS_PATH(RM_TH), c, jn, 1);
   }
   aswr_docTable(R->d, &t);
   aswr_tableFree(&t);
@@ -716,7 +761,7 @@ static void jointTable(Rep* R, int64_t c) {
 // The muscles with the highest peak activations of case c, into idx (count returned).
 static int topMuscles(Rep* R, int64_t c, int* idx, int want) {
   const aswrResults* r = R->r;
-  if (r->nmus == 0 || aswr_readRow(r, "/metrics/activation_peak", c, R->row, r->nmus) != 0)
+  if (r->nmus == 0 || aswr_readRow(r, ASWS_PATH(ACT), c, R->row, r->nmus) != 0)
     return 0;
   int n = 0;
   for (int m = 0; m < r->nmus; m++) {
@@ -744,7 +789,7 @@ static void muscleTable(Rep* R, int s, int64_t c) {
   }
   double th[ASWR_MAXMUS], act[ASWR_MAXMUS];
   memcpy(act, R->row, sizeof(double) * (size_t)r->nmus);
-  int have_th = aswr_readRow(r, "/metrics/activation_peak_theta_deg", c, th, r->nmus) == 0;
+  int have_th = aswr_readRow(r, ASWS_PATH(ACT_TH), c, th, r->nmus) == 0;
   aswrTable t;
   char cap[200];
   snprintf(cap, sizeof(cap),
@@ -768,8 +813,8 @@ static void muscleTable(Rep* R, int s, int64_t c) {
       if (*q == '_') *q = ' ';
     }
     aswr_cellText(&row[0], "%s", nm);
-    aswr_cellNum(&row[1], act[m] * 100, 1, "/metrics/activation_peak", c, m, 100);
-    if (have_th) aswr_cellNum(&row[2], th[m], 0, "/metrics/activation_peak_theta_deg", c, m, 1);
+    aswr_cellNum(&row[1], act[m] * 100, 1, ASWS_PATH(ACT), c, m, 100);
+    if (have_th) aswr_cellNum(&row[2], th[m], 0, ASWS_PATH(ACT_TH), c, m, 1);
     if (r->strength) {
       aswr_cellNum(&row[3], r->strength[(size_t)s * (size_t)r->nmus + (size_t)m] * 100, 0,
                    "/subjects/strength_factor", s, m, 100);
@@ -1161,14 +1206,14 @@ static void excludedTable(Rep* R, int s) {
     char why[200];
     aswr_reasonWords(why, sizeof(why), rk->excl[c]);
     aswr_cellText(&row[j++], "%s", why);
-    aswr_cellNum(&row[j++], r->demand[c] * 100, 1, "/metrics/demand_peak", c, -1, 100);
-    aswr_cellNum(&row[j++], r->margin[c], 2, "/metrics/margin_min_Nm", c, -1, 1);
-    aswr_cellNum(&row[j++], r->margin_th[c], 0, "/metrics/margin_min_theta_deg", c, -1, 1);
+    aswr_cellNum(&row[j++], r->demand[c] * 100, 1, ASWS_PATH(DEM), c, -1, 100);
+    aswr_cellNum(&row[j++], r->margin[c], 2, ASWS_PATH(MARGIN), c, -1, 1);
+    aswr_cellNum(&row[j++], r->margin_th[c], 0, ASWS_PATH(MARGIN_TH), c, -1, 1);
     aswr_cellNum(&row[j++], r->fcount[(size_t)c * ASWR_NFS + ASWR_FS_OVER_CAPACITY], 0,
-                 "/cases/frame_status_count", c, ASWR_FS_OVER_CAPACITY, 1);
+                 ASWS_PATH(FSTATUS), c, ASWR_FS_OVER_CAPACITY, 1);
     aswr_cellNum(&row[j++], r->fcount[(size_t)c * ASWR_NFS + ASWR_FS_OUT_OF_REACH], 0,
-                 "/cases/frame_status_count", c, ASWR_FS_OUT_OF_REACH, 1);
-    aswr_cellNum(&row[j++], (double)c, 0, "/cases/case_id", c, -1, 1);
+                 ASWS_PATH(FSTATUS), c, ASWR_FS_OUT_OF_REACH, 1);
+    aswr_cellNum(&row[j++], (double)c, 0, ASWS_PATH(CASE), c, -1, 1);
   }
   aswr_docTable(R->d, &t);
   aswr_tableFree(&t);

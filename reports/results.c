@@ -18,29 +18,30 @@
 #include <unistd.h>
 
 #include "armsweep_io.h"
+#include "schema.h"
 
 // Required per-case scalar datasets (f64 [N]) and where they go.
 typedef struct {
-  const char* path;
+  int id;  // output id (studies/schema.h)
   size_t off;  // offset of the double* member in aswrResults
 } ScalarDef;
 
 #define MEMBER(m) offsetof(aswrResults, m)
 static const ScalarDef kScalars[] = {
-    {"/cases/status_theta_deg", MEMBER(status_theta)},
-    {"/metrics/H_peak", MEMBER(H_peak)},
-    {"/metrics/H_peak_theta_deg", MEMBER(H_peak_th)},
-    {"/metrics/demand_peak", MEMBER(demand)},
-    {"/metrics/demand_peak_theta_deg", MEMBER(demand_th)},
-    {"/metrics/torque_required_peak_Nm", MEMBER(torque_req)},
-    {"/metrics/margin_min_Nm", MEMBER(margin)},
-    {"/metrics/margin_min_theta_deg", MEMBER(margin_th)},
+    {ASWS_OUT_STATUS_THETA, MEMBER(status_theta)},
+    {ASWS_OUT_HPEAK, MEMBER(H_peak)},
+    {ASWS_OUT_HPEAK_TH, MEMBER(H_peak_th)},
+    {ASWS_OUT_DEM, MEMBER(demand)},
+    {ASWS_OUT_DEM_TH, MEMBER(demand_th)},
+    {ASWS_OUT_TORQUE, MEMBER(torque_req)},
+    {ASWS_OUT_MARGIN, MEMBER(margin)},
+    {ASWS_OUT_MARGIN_TH, MEMBER(margin_th)},
 };
 static const ScalarDef kJointRows[] = {
-    {"/metrics/reaction_force_peak_N", MEMBER(rf)},
-    {"/metrics/reaction_force_peak_theta_deg", MEMBER(rf_th)},
-    {"/metrics/reaction_moment_peak_Nm", MEMBER(rm)},
-    {"/metrics/reaction_moment_peak_theta_deg", MEMBER(rm_th)},
+    {ASWS_OUT_RF, MEMBER(rf)},
+    {ASWS_OUT_RF_TH, MEMBER(rf_th)},
+    {ASWS_OUT_RM, MEMBER(rm)},
+    {ASWS_OUT_RM_TH, MEMBER(rm_th)},
 };
 #undef MEMBER
 
@@ -355,6 +356,7 @@ void aswr_close(aswrResults* r) {
   freeStrings(r->subj_side, r->nsub);
   free(r->stature_m);
   free(r->mass_kg);
+  free(r->strength_sd);
   free(r->strength);
   free(r->F0_N);
   free(r->amin_deg);
@@ -372,6 +374,8 @@ void aswr_close(aswrResults* r) {
   }
   free(r->H_mean);
   free(r->clearance);
+  free(r->margin_low);
+  free(r->margin_low_th);
   free(r->clearance_th);
   free(r->bin_theta);
   closeShards(r);
@@ -491,6 +495,7 @@ static int readTables(aswrResults* r, hid_t f, char* msg, size_t cap) {
     return fail(msg, cap, ASWR_EIO, "out of memory");
   r->stature_m = optionalDoubles(f, "/subjects/stature_m", S, 0, NULL);
   r->mass_kg = optionalDoubles(f, "/subjects/body_mass_kg", S, 0, NULL);
+  r->strength_sd = optionalDoubles(f, "/subjects/strength_sd", S, 0, NULL);
   if (M > 0) {
     r->strength = optionalDoubles(f, "/subjects/strength_factor", S, M, NULL);
     r->F0_N = optionalDoubles(f, "/subjects/F0_N", S, M, NULL);
@@ -503,13 +508,13 @@ static int readTables(aswrResults* r, hid_t f, char* msg, size_t cap) {
 // The per-case table.
 static int readCases(aswrResults* r, hid_t f, char* msg, size_t cap) {
   hsize_t dims[3];
-  if (shapeOf(f, "/cases/status", dims) != 1) {
+  if (shapeOf(f, ASWS_PATH(STATUS), dims) != 1) {
     return fail(msg, cap, ASWR_EINPUT, "missing dataset /cases/status");
   }
   r->n = (int64_t)dims[0];
   hsize_t N = dims[0];
   if (r->nshard == 0) {
-    hid_t d = H5Dopen2(f, "/cases/status", H5P_DEFAULT);
+    hid_t d = H5Dopen2(f, ASWS_PATH(STATUS), H5P_DEFAULT);
     const int v = d < 0 || isVirtual(d);
     if (d >= 0) H5Dclose(d);
     if (v) {
@@ -528,14 +533,14 @@ static int readCases(aswrResults* r, hid_t f, char* msg, size_t cap) {
   if (!r->status || !r->subj || !r->n_frames || !r->fcount || !r->p) {
     return fail(msg, cap, ASWR_EIO, "out of memory for %llu cases", (unsigned long long)N);
   }
-  static const char* const ints[] = {"/cases/subject", "/cases/n_frames"};
+  const char* const ints[] = {ASWS_PATH(SUBJECT), ASWS_PATH(NFRAMES)};
   for (int i = 0; i < 2; i++) {
     if (shapeOf(f, ints[i], dims) != 1 || dims[0] != N) {
       return fail(msg, cap, ASWR_EINPUT, "missing dataset %s (or not [%llu])", ints[i],
                   (unsigned long long)N);
     }
   }
-  if (shapeOf(f, "/cases/frame_status_count", dims) != 2 || dims[0] != N || dims[1] != ASWR_NFS) {
+  if (shapeOf(f, ASWS_PATH(FSTATUS), dims) != 2 || dims[0] != N || dims[1] != ASWR_NFS) {
     return fail(msg, cap, ASWR_EINPUT, "missing dataset /cases/frame_status_count (or not [N][6])");
   }
   // The fill values of docs/hdf5.md for the cases no listed shard holds (not run).
@@ -544,10 +549,10 @@ static int readCases(aswrResults* r, hid_t f, char* msg, size_t cap) {
   memset(r->fcount, 0, n1 * ASWR_NFS * sizeof(int32_t));
   for (size_t c = 0; c < n1; c++) r->subj[c] = -1;
   if (N > 0 &&
-      (readCaseAll(r, f, "/cases/status", H5T_NATIVE_UINT8, 1, 0, r->status) != 0 ||
-       readCaseAll(r, f, "/cases/subject", H5T_NATIVE_INT32, 4, 0, r->subj) != 0 ||
-       readCaseAll(r, f, "/cases/n_frames", H5T_NATIVE_INT32, 4, 0, r->n_frames) != 0 ||
-       readCaseAll(r, f, "/cases/frame_status_count", H5T_NATIVE_INT32, 4 * ASWR_NFS, ASWR_NFS,
+      (readCaseAll(r, f, ASWS_PATH(STATUS), H5T_NATIVE_UINT8, 1, 0, r->status) != 0 ||
+       readCaseAll(r, f, ASWS_PATH(SUBJECT), H5T_NATIVE_INT32, 4, 0, r->subj) != 0 ||
+       readCaseAll(r, f, ASWS_PATH(NFRAMES), H5T_NATIVE_INT32, 4, 0, r->n_frames) != 0 ||
+       readCaseAll(r, f, ASWS_PATH(FSTATUS), H5T_NATIVE_INT32, 4 * ASWR_NFS, ASWR_NFS,
                    r->fcount) != 0)) {
     return fail(msg, cap, ASWR_EIO, "cannot read the case table of '%s'", r->path);
   }
@@ -573,32 +578,36 @@ static int readCases(aswrResults* r, hid_t f, char* msg, size_t cap) {
     free(v);
   }
   for (size_t i = 0; i < sizeof(kScalars) / sizeof(kScalars[0]); i++) {
-    double* v = readDoubles(f, kScalars[i].path, N, 0, &code, msg, cap, r);
+    double* v = readDoubles(f, asws_outputPath(kScalars[i].id), N, 0, &code, msg, cap, r);
     if (!v) return code;
     *memberD(r, kScalars[i].off) = v;
   }
   for (size_t i = 0; i < sizeof(kJointRows) / sizeof(kJointRows[0]); i++) {
-    double* v = readDoubles(f, kJointRows[i].path, N, ASWR_NJOINT, &code, msg, cap, r);
+    double* v = readDoubles(f, asws_outputPath(kJointRows[i].id), N, ASWR_NJOINT, &code, msg, cap, r);
     if (!v) return code;
     *memberD(r, kJointRows[i].off) = v;
   }
-  r->H_mean = optionalDoubles(f, "/metrics/H_mean", N, 0, r);
+  r->H_mean = optionalDoubles(f, ASWS_PATH(HMEAN), N, 0, r);
   for (int64_t c = 0; c < r->n; c++) {
     if (isfinite(r->margin[c])) r->has_margin = 1;
   }
   findClearance(r, f);
+  r->margin_low = optionalDoubles(f, ASWS_PATH(MARGIN_LOW), (hsize_t)r->n, 0, r);
+  if (r->margin_low) {
+    r->margin_low_th = optionalDoubles(f, ASWS_PATH(MARGIN_LOW_TH), (hsize_t)r->n, 0, r);
+  }
   return ASWR_OK;
 }
 
 // The activation envelope's kind and axis.
 static void readEnvelopeAxis(aswrResults* r, hid_t f) {
   hsize_t dims[3];
-  if (shapeOf(f, "/envelope/activation", dims) != 3 || dims[0] != (hsize_t)r->n ||
+  if (shapeOf(f, ASWS_PATH(ENV), dims) != 3 || dims[0] != (hsize_t)r->n ||
       dims[2] != (hsize_t)r->nmus) {
     return;
   }
   r->env_len = (int)dims[1];
-  if (shapeOf(f, "/envelope/theta_deg", dims) == 2 && dims[1] == (hsize_t)r->env_len) {
+  if (shapeOf(f, ASWS_PATH(ENV_TH), dims) == 2 && dims[1] == (hsize_t)r->env_len) {
     r->env = ASWR_ENV_FRAMES;
     if (exists(f, "/frame")) {
       hid_t d = H5Dopen2(f, "/frame", H5P_DEFAULT);
@@ -863,9 +872,9 @@ int aswr_readRow(const aswrResults* r, const char* dset, int64_t c, double* out,
 int aswr_readEnvelope(const aswrResults* r, int64_t c, float* act, float* theta) {
   if (r->env == ASWR_ENV_NONE || c < 0 || c >= r->n) return -1;
   hsize_t inner[2] = {(hsize_t)r->env_len, (hsize_t)r->nmus};
-  if (readSlab(r, "/envelope/activation", c, H5T_NATIVE_FLOAT, act, 3, inner) != 0) return -1;
+  if (readSlab(r, ASWS_PATH(ENV), c, H5T_NATIVE_FLOAT, act, 3, inner) != 0) return -1;
   if (r->env == ASWR_ENV_FRAMES) {
-    if (readSlab(r, "/envelope/theta_deg", c, H5T_NATIVE_FLOAT, theta, 2, inner) != 0) return -1;
+    if (readSlab(r, ASWS_PATH(ENV_TH), c, H5T_NATIVE_FLOAT, theta, 2, inner) != 0) return -1;
     int n = r->n_frames[c];
     return n < 0 ? 0 : n > r->env_len ? r->env_len : n;
   }

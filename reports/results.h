@@ -71,6 +71,7 @@ typedef struct aswrResults_ {
   char** subj_side;   // [nsub]
   double* stature_m;  // [nsub] (NaN when absent)
   double* mass_kg;    // [nsub]
+  double* strength_sd;  // [nsub] relative SD of the strength, NULL in results without it
   double* strength;   // [nsub][nmus] (NULL when absent)
   double* F0_N;       // [nsub][nmus] (NULL when absent)
   double* amin_deg;   // [nsub][9] (NULL when absent)
@@ -91,6 +92,9 @@ typedef struct aswrResults_ {
   double* clearance;     // [n] clearance [mm], NULL when the results hold no clearance metric
   double* clearance_th;  // [n] where [deg], NULL when absent
   char clearance_path[160];
+  // [n] smallest capacity margin [N*m] with every muscle force times (1 - the profile's sd), and
+  // where [deg]: NULL when the results hold none (capacity off, or no subject with an sd).
+  double *margin_low, *margin_low_th;
   int has_margin;  // some case has a finite capacity margin (capacity was computed)
 
   // Envelope of the activations.

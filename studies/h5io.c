@@ -26,6 +26,7 @@
 
 #include "aswg.h"
 #include "armsweep_io.h"
+#include "armsweep_units.h"
 
 enum { kChunkBytes = 1 << 20, kCompactBytes = 16 << 10, kMaxRank = 3 };
 
@@ -1052,6 +1053,10 @@ static int writeTables(hid_t f, const aswsStudy* s) {
   for (int i = 0; i < S; i++) buf[i] = s->subjects[i].model.body_mass;
   bad |= writeNumbers(f, "/subjects/body_mass_kg", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &d1, buf,
                       "kg", "body mass of the subject the model is scaled to");
+  for (int i = 0; i < S; i++) buf[i] = s->subjects[i].strength_sd;
+  bad |= writeNumbers(f, "/subjects/strength_sd", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &d1, buf,
+                      "1", "relative SD of the profile's strength (the margin at mean - 1 SD "
+                      "scales every muscle force by 1 - sd)");
   if (M > 0) {
     for (int i = 0; i < S; i++)
       for (int k = 0; k < M; k++) buf[i * M + k] = s->subjects[i].strength[k];
@@ -1064,12 +1069,12 @@ static int writeTables(hid_t f, const aswsStudy* s) {
   }
   for (int i = 0; i < S; i++)
     for (int k = 0; k < ASW_NANGLE; k++)
-      buf[i * ASW_NANGLE + k] = s->subjects[i].model.alpha_min[k] * 180 / 3.14159265358979323846;
+      buf[i * ASW_NANGLE + k] = aswu_toDeg(s->subjects[i].model.alpha_min[k]);
   bad |= writeNumbers(f, "/subjects/alpha_min_deg", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2, d3, buf,
                       "deg", "lower joint limits (Table 1, with the profile's overrides)");
   for (int i = 0; i < S; i++)
     for (int k = 0; k < ASW_NANGLE; k++)
-      buf[i * ASW_NANGLE + k] = s->subjects[i].model.alpha_max[k] * 180 / 3.14159265358979323846;
+      buf[i * ASW_NANGLE + k] = aswu_toDeg(s->subjects[i].model.alpha_max[k]);
   bad |= writeNumbers(f, "/subjects/alpha_max_deg", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2, d3, buf,
                       "deg", "upper joint limits (Table 1, with the profile's overrides)");
   for (int i = 0; i < S; i++)
@@ -1081,6 +1086,7 @@ static int writeTables(hid_t f, const aswsStudy* s) {
   attachScale(f, "/subjects/description", "/subject", 0);
   attachScale(f, "/subjects/stature_m", "/subject", 0);
   attachScale(f, "/subjects/body_mass_kg", "/subject", 0);
+  attachScale(f, "/subjects/strength_sd", "/subject", 0);
   if (M > 0) {
     attachScale(f, "/subjects/strength_factor", "/subject", 0);
     attachScale(f, "/subjects/strength_factor", "/muscle", 1);

@@ -139,7 +139,7 @@ enum {                       // when a dataset is stored
   X(TORQUE, "/metrics/torque_required_peak_Nm", ASWS_F64, ASWS_D_NONE, ASWS_WHEN_ALWAYS, \
     "N*m", "peak magnitude of the steering torque the hand must apply") \
   X(MARGIN, "/metrics/margin_min_Nm", ASWS_F64, ASWS_D_NONE, ASWS_WHEN_ALWAYS, "N*m", \
-    "minimum steering-capacity margin (capacity - torque required) at the subject's median " \
+    "minimum steering-capacity margin (capacity - torque required) at the profile's mean " \
     "strength") \
   X(MARGIN_TH, "/metrics/margin_min_theta_deg", ASWS_F64, ASWS_D_NONE, ASWS_WHEN_ALWAYS, "deg", \
     "steering angle of the minimum margin") \

@@ -502,7 +502,7 @@ static void checkShard(const char* dir, const aswsManifest* m, int level, int pr
     char hex[65];
     if (asws_fileDigest(path, &bytes, hex, msg, sizeof(msg)) != 0) {
       s->state = ASWS_SH_DAMAGED;
-      snprintf(s->why, sizeof(s->why), "unreadable: %s", msg);
+      snprintf(s->why, sizeof(s->why), "unreadable: %.380s", msg);
       return;
     }
     if (bytes != s->pub.bytes) {
@@ -549,7 +549,7 @@ static void checkShard(const char* dir, const aswsManifest* m, int level, int pr
                                                  &info, msg, sizeof(msg));
     if (rd != 0) {
       s->state = ASWS_SH_DAMAGED;
-      snprintf(s->why, sizeof(s->why), "%s", msg);
+      snprintf(s->why, sizeof(s->why), "%.399s", msg);
       return;
     }
     rc->crc_bad += info.crc_bad;

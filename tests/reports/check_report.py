@@ -10,7 +10,9 @@ usage: check_report.py RESULTS.h5 REPORT.html [REPORT.md REPORT.csv]
   shows a number names its dataset and index (data-src, data-idx, data-scale, data-agg), and
   the number shown equals the stored value at the precision shown. Cells without a source hold
   no digits (ranks excepted, which are checked against an independent ranking by demand).
-- PASS rows name a usable case and FAIL rows an unusable one (rules of docs/reports.md).
+- PASS rows name a usable case and FAIL rows an unusable one (rules of docs/reports.md); the
+  summary's verdict at mean - 1 SD is PASS exactly when the case is usable and its
+  /metrics/margin_min_low_Nm is not negative, and is there exactly when the results hold it.
 - The plots are there: activation line plots with drawn paths, bar plots, heat-map cells.
 - The Markdown and CSV variants hold the same tables (same row counts, same numbers).
 """
@@ -50,6 +52,8 @@ class Results:
         self.fs = f["/cases/frame_status_count"][:]
         self.demand = f["/metrics/demand_peak"][:]
         self.margin = f["/metrics/margin_min_Nm"][:]
+        low = "/metrics/margin_min_low_Nm"
+        self.margin_low = f[low][:] if low in f else None
         self.cache = {}
 
     def data(self, path):
@@ -132,11 +136,19 @@ def check_tables(res, root):
             d = [round(res.demand[c] * 100, 1) for c in cs]
             assert d == sorted(d), d
         if tid in ("t-summary", "t-pass_fail"):
+            vcol = col("verdict (mean strength)" if tid == "t-summary" else "verdict")
+            lows = [i for i, h in enumerate(heads) if h.startswith("verdict at mean")]
+            if tid == "t-summary":
+                assert bool(lows) == (res.margin_low is not None), (heads, "margin_min_low_Nm")
             for r in cells:
-                verdict = text_of(r[col("verdict")])
+                verdict = text_of(r[vcol])
                 c = case_of(r)
                 assert verdict in ("PASS", "FAIL"), verdict
                 assert res.usable(c) == (verdict == "PASS"), (tid, c, verdict)
+                for i in lows:
+                    low = text_of(r[i])
+                    want = res.usable(c) and res.margin_low[c] >= 0
+                    assert low.startswith("PASS" if want else "FAIL"), (c, low, res.margin_low[c])
         if tid == "t-closest_layouts":
             for r in cells:
                 assert not res.usable(case_of(r))
