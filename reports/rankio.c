@@ -15,6 +15,7 @@
 
 #include "rank.h"
 #include "armsweep_io.h"
+#include "h5attr.h"
 
 // Full-precision number for CSV ("" for NaN).
 static void csvNum(FILE* out, double v) {
@@ -198,53 +199,12 @@ int aswr_writeRankingCsv(FILE* out, const aswrResults* r, const aswrRanking* rk,
 //------------------------------------------------------------------------------------------------
 // ranking.h5
 
-static hid_t strType(void) {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
-
-static int attrStr(hid_t obj, const char* name, const char* val) {
-  hid_t t = strType(), sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-  const char* v = val ? val : "";
-  herr_t rc = a >= 0 ? H5Awrite(a, t, &v) : -1;
-  if (a >= 0) H5Aclose(a);
-  H5Sclose(sp);
-  H5Tclose(t);
-  return rc < 0 ? -1 : 0;
-}
-
-static int attrI64(hid_t obj, const char* name, int64_t v) {
-  hid_t sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, H5T_STD_I64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
-  herr_t rc = a >= 0 ? H5Awrite(a, H5T_NATIVE_INT64, &v) : -1;
-  if (a >= 0) H5Aclose(a);
-  H5Sclose(sp);
-  return rc < 0 ? -1 : 0;
-}
-
-static int writeNum(hid_t loc, const char* name, hid_t ft, hid_t mt, hsize_t n, const void* v,
-                    const char* units, const char* long_name) {
-  hid_t sp = H5Screate_simple(1, &n, NULL);
-  hid_t d = H5Dcreate2(loc, name, ft, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  herr_t rc = d >= 0 && n > 0 ? H5Dwrite(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : d >= 0 ? 0 : -1;
-  if (d >= 0) {
-    attrStr(d, "units", units);
-    attrStr(d, "long_name", long_name);
-    H5Dclose(d);
-  }
-  H5Sclose(sp);
-  return rc < 0 ? -1 : 0;
-}
-
 static int writeStr(hid_t loc, const char* name, char* const* v, hsize_t n, const char* long_name) {
-  hid_t t = strType(), sp = H5Screate_simple(1, &n, NULL);
+  hid_t t = asws_h5StrType(), sp = H5Screate_simple(1, &n, NULL);
   hid_t d = H5Dcreate2(loc, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   herr_t rc = d >= 0 && n > 0 ? H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : d >= 0 ? 0 : -1;
   if (d >= 0) {
-    attrStr(d, "long_name", long_name);
+    asws_h5AttrStr(d, "long_name", long_name);
     H5Dclose(d);
   }
   H5Sclose(sp);
@@ -262,9 +222,9 @@ static int writeKeyGroup(hid_t f, const aswrResults* r, const aswrRanking* rk) {
   }
   hid_t g = H5Gcreate2(f, gname, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (g < 0) return -1;
-  int bad = attrStr(g, "key", kd->name) | attrStr(g, "label", kd->label) |
-            attrI64(g, "higher_is_better", kd->higher_better) |
-            attrI64(g, "tie_decimals", kd->decimals);
+  int bad = asws_h5AttrStr(g, "key", kd->name) | asws_h5AttrStr(g, "label", kd->label) |
+            asws_h5AttrI64(g, "higher_is_better", kd->higher_better) |
+            asws_h5AttrI64(g, "tie_decimals", kd->decimals);
   const hsize_t N = (hsize_t)r->n, S = (hsize_t)r->nsub;
   double* val = malloc(sizeof(double) * (N ? N : 1));
   uint32_t* why = malloc(sizeof(uint32_t) * (N ? N : 1));
@@ -278,23 +238,23 @@ static int writeKeyGroup(hid_t f, const aswrResults* r, const aswrRanking* rk) {
     val[c] = aswr_keyValue(r, rk->key, (int64_t)c);
     why[c] = rk->excl[c];
   }
-  bad |= writeNum(g, "rank", H5T_STD_I32LE, H5T_NATIVE_INT32, N, rk->rank, "1",
+  bad |= asws_h5WriteNumbers1(g, "rank", H5T_STD_I32LE, H5T_NATIVE_INT32, N, rk->rank, "1",
                   "rank of the case among its subject's usable layouts, 1 = best; 0 = listed "
                   "apart (see reasons)");
-  bad |= writeNum(g, "order", H5T_STD_I64LE, H5T_NATIVE_INT64, N, rk->order, "1",
+  bad |= asws_h5WriteNumbers1(g, "order", H5T_STD_I64LE, H5T_NATIVE_INT64, N, rk->order, "1",
                   "case indices, subject by subject: ranked best first, then those listed apart; "
                   "cases not run last");
-  bad |= writeNum(g, "subject_first", H5T_STD_I64LE, H5T_NATIVE_INT64, S + 1, rk->first, "1",
+  bad |= asws_h5WriteNumbers1(g, "subject_first", H5T_STD_I64LE, H5T_NATIVE_INT64, S + 1, rk->first, "1",
                   "start of each subject's block in order; the last entry starts the cases not "
                   "run");
-  bad |= writeNum(g, "n_ranked", H5T_STD_I64LE, H5T_NATIVE_INT64, S, rk->nranked, "1",
+  bad |= asws_h5WriteNumbers1(g, "n_ranked", H5T_STD_I64LE, H5T_NATIVE_INT64, S, rk->nranked, "1",
                   "usable (ranked) layouts of each subject");
-  bad |= writeNum(g, "value", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, val, kd->unit, kd->label);
-  bad |= writeNum(g, "decided_by", H5T_STD_I8LE, H5T_NATIVE_INT8, N, rk->decided, "1",
+  bad |= asws_h5WriteNumbers1(g, "value", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, val, kd->unit, kd->label);
+  bad |= asws_h5WriteNumbers1(g, "decided_by", H5T_STD_I8LE, H5T_NATIVE_INT8, N, rk->decided, "1",
                   "index into tie_chain of the key that placed the case after the one above it "
                   "(0: the ranking key; > 0: a tie-breaker; len(tie_chain): case index); -1: "
                   "first or listed apart");
-  bad |= writeNum(g, "reasons", H5T_STD_U32LE, H5T_NATIVE_UINT32, N, why, "1",
+  bad |= asws_h5WriteNumbers1(g, "reasons", H5T_STD_U32LE, H5T_NATIVE_UINT32, N, why, "1",
                   "reasons for listing the case apart (bit mask, see /reason_bits); 0 = ranked");
   char* chain[ASWR_NKEY + 1];
   for (int i = 0; i < rk->nchain; i++)
@@ -327,12 +287,12 @@ int aswr_writeRankingH5(const char* path, const aswrResults* r, const aswrRankin
   struct tm tm;
   gmtime_r(&t, &tm);
   strftime(now, sizeof(now), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  int bad = attrStr(f, "format_name", "armsweep-ranking") | attrI64(f, "format_version", 1) |
-            attrStr(f, "results_file", r->path) | attrStr(f, "study_name", r->study_name) |
-            attrStr(f, "study_sha256", r->study_sha256) | attrStr(f, "results_state", r->state) |
-            attrI64(f, "results_n_done", r->n_done) |
-            attrStr(f, "results_finished_utc", r->finished_utc) | attrStr(f, "created_utc", now) |
-            attrStr(f, "rules",
+  int bad = asws_h5AttrStr(f, "format_name", "armsweep-ranking") | asws_h5AttrI64(f, "format_version", 1) |
+            asws_h5AttrStr(f, "results_file", r->path) | asws_h5AttrStr(f, "study_name", r->study_name) |
+            asws_h5AttrStr(f, "study_sha256", r->study_sha256) | asws_h5AttrStr(f, "results_state", r->state) |
+            asws_h5AttrI64(f, "results_n_done", r->n_done) |
+            asws_h5AttrStr(f, "results_finished_utc", r->finished_utc) | asws_h5AttrStr(f, "created_utc", now) |
+            asws_h5AttrStr(f, "rules",
                     "see docs/reports.md: usable layouts ranked per subject by the "
                     "key; ties at display precision ordered by the tie chain, then "
                     "case index; other layouts listed apart with reasons");
@@ -351,9 +311,9 @@ int aswr_writeRankingH5(const char* path, const aswrResults* r, const aswrRankin
     if (!text[c]) ok = 0;
   }
   if (ok) {
-    bad |= writeNum(f, "case", H5T_STD_I64LE, H5T_NATIVE_INT64, N, ci, "1",
+    bad |= asws_h5WriteNumbers1(f, "case", H5T_STD_I64LE, H5T_NATIVE_INT64, N, ci, "1",
                     "case index (as in results.h5)");
-    bad |= writeNum(f, "reasons", H5T_STD_U32LE, H5T_NATIVE_UINT32, N, why, "1",
+    bad |= asws_h5WriteNumbers1(f, "reasons", H5T_STD_U32LE, H5T_NATIVE_UINT32, N, why, "1",
                     "reasons for listing the case apart, whatever the key (bit mask)");
     bad |= writeStr(f, "reason_text", text, N, "the reasons in plain words (\"\" = usable)");
     static const char* const bits[] = {

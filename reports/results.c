@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "armsweep_io.h"
+#include "h5attr.h"
 #include "schema.h"
 
 // Required per-case scalar datasets (f64 [N]) and where they go.
@@ -62,59 +63,6 @@ static int fail(char* msg, size_t cap, int code, const char* fmt, ...) {
 
 //------------------------------------------------------------------------------------------------
 // Small HDF5 readers
-
-static hid_t strType(void) {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
-
-// An attribute with exactly one element (a hostile file may give it any shape), or -1.
-static hid_t openScalarAttr(hid_t obj, const char* name) {
-  if (H5Aexists(obj, name) <= 0) return -1;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-  if (a < 0) return -1;
-  hid_t sp = H5Aget_space(a);
-  hssize_t np = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
-  if (sp >= 0) H5Sclose(sp);
-  if (np != 1) {
-    H5Aclose(a);
-    return -1;
-  }
-  return a;
-}
-
-static void readAttrStr(hid_t obj, const char* name, char* out, size_t cap) {
-  out[0] = '\0';
-  hid_t a = openScalarAttr(obj, name);
-  if (a < 0) return;
-  hid_t ft = H5Aget_type(a);
-  if (H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0) {
-    hid_t t = strType();
-    char* v = NULL;
-    if (H5Aread(a, t, &v) >= 0 && v) {
-      snprintf(out, cap, "%s", v);
-      hid_t sp = H5Aget_space(a);
-      H5Dvlen_reclaim(t, sp, H5P_DEFAULT, &v);
-      H5Sclose(sp);
-    }
-    H5Tclose(t);
-  }
-  H5Tclose(ft);
-  H5Aclose(a);
-}
-
-static int64_t readAttrI64(hid_t obj, const char* name, int64_t dflt) {
-  hid_t a = openScalarAttr(obj, name);
-  if (a < 0) return dflt;
-  hid_t ft = H5Aget_type(a);
-  int64_t v = dflt;
-  if (H5Tget_class(ft) != H5T_INTEGER || H5Aread(a, H5T_NATIVE_INT64, &v) < 0) v = dflt;
-  H5Tclose(ft);
-  H5Aclose(a);
-  return v;
-}
 
 static int exists(hid_t f, const char* path) {
   // H5Lexists on "/a/b" needs "/a" to exist first.
@@ -277,7 +225,7 @@ static char** readStrings(hid_t f, const char* path, int* n, int* code, char* ms
   }
   size_t cnt = (size_t)dims[0];
   char** out = calloc(cnt ? cnt : 1, sizeof(char*));
-  hid_t t = strType();
+  hid_t t = asws_h5StrType();
   // One element at a time: HDF5 1.10 leaks the strings it converted when a later element of
   // the same read fails (a damaged heap), and names are few.
   hid_t fs = H5Dget_space(d);
@@ -319,7 +267,7 @@ static char* readScalarString(hid_t f, const char* path) {
   char* out = NULL;
   if (exists(f, path)) {
     hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
-    hid_t t = strType();
+    hid_t t = asws_h5StrType();
     char* v = NULL;
     // One variable-length string, nothing else (a list would be written past &v).
     hid_t sp = d >= 0 ? H5Dget_space(d) : -1, ft = d >= 0 ? H5Dget_type(d) : -1;
@@ -432,7 +380,7 @@ static void findClearance(aswrResults* r, hid_t f) {
       if (!v) continue;
       char units[32];
       hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
-      readAttrStr(d, "units", units, sizeof(units));
+      asws_h5ReadAttrStr(d, "units", units, sizeof(units));
       H5Dclose(d);
       if (strcmp(units, "m") == 0) {
         for (int64_t c = 0; c < r->n; c++)
@@ -611,7 +559,7 @@ static void readEnvelopeAxis(aswrResults* r, hid_t f) {
     r->env = ASWR_ENV_FRAMES;
     if (exists(f, "/frame")) {
       hid_t d = H5Dopen2(f, "/frame", H5P_DEFAULT);
-      int64_t mhz = readAttrI64(d, "rate_mHz", 0);
+      int64_t mhz = asws_h5ReadAttrI64(d, "rate_mHz", 0);
       H5Dclose(d);
       r->rate_hz = (double)mhz / 1000.0;
     }
@@ -692,7 +640,7 @@ static int openFile(aswrResults* r, const char* path, char* msg, size_t cap) {
   }
   r->fid = (int64_t)f;
   char fmt[64];
-  readAttrStr(f, "format_name", fmt, sizeof(fmt));
+  asws_h5ReadAttrStr(f, "format_name", fmt, sizeof(fmt));
   if (strcmp(fmt, "armsweep-results") != 0) {
     char path_copy[4096];
     snprintf(path_copy, sizeof(path_copy), "%s", r->path);
@@ -702,19 +650,19 @@ static int openFile(aswrResults* r, const char* path, char* msg, size_t cap) {
                 "'armsweep-results')",
                 path_copy, fmt);
   }
-  readAttrStr(f, "study_name", r->study_name, sizeof(r->study_name));
-  readAttrStr(f, "study_sha256", r->study_sha256, sizeof(r->study_sha256));
-  readAttrStr(f, "state", r->state, sizeof(r->state));
-  readAttrStr(f, "model_note", r->model_note, sizeof(r->model_note));
-  readAttrStr(f, "armsweep_version", r->armsweep_version, sizeof(r->armsweep_version));
-  readAttrStr(f, "git_rev", r->git_rev, sizeof(r->git_rev));
-  readAttrStr(f, "started_utc", r->started_utc, sizeof(r->started_utc));
-  readAttrStr(f, "finished_utc", r->finished_utc, sizeof(r->finished_utc));
-  readAttrStr(f, "envelope", r->envelope_name, sizeof(r->envelope_name));
-  readAttrStr(f, "command_line", r->command_line, sizeof(r->command_line));
-  readAttrStr(f, "hdf5_version", r->hdf5_version, sizeof(r->hdf5_version));
-  r->n_done = readAttrI64(f, "n_done", -1);
-  r->n_failed = readAttrI64(f, "n_failed", -1);
+  asws_h5ReadAttrStr(f, "study_name", r->study_name, sizeof(r->study_name));
+  asws_h5ReadAttrStr(f, "study_sha256", r->study_sha256, sizeof(r->study_sha256));
+  asws_h5ReadAttrStr(f, "state", r->state, sizeof(r->state));
+  asws_h5ReadAttrStr(f, "model_note", r->model_note, sizeof(r->model_note));
+  asws_h5ReadAttrStr(f, "armsweep_version", r->armsweep_version, sizeof(r->armsweep_version));
+  asws_h5ReadAttrStr(f, "git_rev", r->git_rev, sizeof(r->git_rev));
+  asws_h5ReadAttrStr(f, "started_utc", r->started_utc, sizeof(r->started_utc));
+  asws_h5ReadAttrStr(f, "finished_utc", r->finished_utc, sizeof(r->finished_utc));
+  asws_h5ReadAttrStr(f, "envelope", r->envelope_name, sizeof(r->envelope_name));
+  asws_h5ReadAttrStr(f, "command_line", r->command_line, sizeof(r->command_line));
+  asws_h5ReadAttrStr(f, "hdf5_version", r->hdf5_version, sizeof(r->hdf5_version));
+  r->n_done = asws_h5ReadAttrI64(f, "n_done", -1);
+  r->n_failed = asws_h5ReadAttrI64(f, "n_failed", -1);
   r->spec_yaml = readScalarString(f, "/study/spec_yaml");
   char sub[3000];
   int rc = r->spec_yaml ? readTables(r, f, sub, sizeof(sub)) : ASWR_EIO;

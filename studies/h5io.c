@@ -26,6 +26,7 @@
 
 #include "aswg.h"
 #include "armsweep_io.h"
+#include "h5attr.h"
 #include "armsweep_units.h"
 
 enum { kChunkBytes = 1 << 20, kCompactBytes = 16 << 10, kMaxRank = 3 };
@@ -152,40 +153,30 @@ int asws_fsyncPath(const char* path) {
 //------------------------------------------------------------------------------------------------
 // Types, shapes, attributes
 
-static hid_t fileType(aswsType t) {
+// The HDF5 type of a column: in the file (little-endian, fixed size) or in memory (native).
+// (HDF5's type ids are run-time values, so a switch rather than a table.)
+static hid_t h5Type(aswsType t, int in_memory) {
   switch (t) {
     case ASWS_I64:
-      return H5T_STD_I64LE;
+      return in_memory ? H5T_NATIVE_INT64 : H5T_STD_I64LE;
     case ASWS_I32:
-      return H5T_STD_I32LE;
+      return in_memory ? H5T_NATIVE_INT32 : H5T_STD_I32LE;
     case ASWS_U32:
-      return H5T_STD_U32LE;
+      return in_memory ? H5T_NATIVE_UINT32 : H5T_STD_U32LE;
     case ASWS_U8:
-      return H5T_STD_U8LE;
+      return in_memory ? H5T_NATIVE_UINT8 : H5T_STD_U8LE;
     case ASWS_F64:
-      return H5T_IEEE_F64LE;
+      break;
     case ASWS_F32:
-      return H5T_IEEE_F32LE;
+      return in_memory ? H5T_NATIVE_FLOAT : H5T_IEEE_F32LE;
   }
-  return H5T_IEEE_F64LE;
+  return in_memory ? H5T_NATIVE_DOUBLE : H5T_IEEE_F64LE;
 }
-
+static hid_t fileType(aswsType t) {
+  return h5Type(t, 0);
+}
 static hid_t memType(aswsType t) {
-  switch (t) {
-    case ASWS_I64:
-      return H5T_NATIVE_INT64;
-    case ASWS_I32:
-      return H5T_NATIVE_INT32;
-    case ASWS_U32:
-      return H5T_NATIVE_UINT32;
-    case ASWS_U8:
-      return H5T_NATIVE_UINT8;
-    case ASWS_F64:
-      return H5T_NATIVE_DOUBLE;
-    case ASWS_F32:
-      return H5T_NATIVE_FLOAT;
-  }
-  return H5T_NATIVE_DOUBLE;
+  return h5Type(t, 1);
 }
 
 // Shape of output o for n cases; returns the rank.
@@ -238,84 +229,6 @@ static void fillValue(const aswsOutput* o, void* out) {
       *(uint8_t*)out = 0;
       break;
   }
-}
-
-static hid_t strType(void) {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
-
-static int attrStr(hid_t obj, const char* name, const char* val) {
-  hid_t t = strType(), sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-  const char* v = val ? val : "";
-  herr_t rc = a >= 0 ? H5Awrite(a, t, &v) : -1;
-  if (a >= 0) H5Aclose(a);
-  H5Sclose(sp);
-  H5Tclose(t);
-  return rc < 0 ? -1 : 0;
-}
-
-static int attrI64(hid_t obj, const char* name, int64_t v) {
-  hid_t sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(obj, name, H5T_STD_I64LE, sp, H5P_DEFAULT, H5P_DEFAULT);
-  herr_t rc = a >= 0 ? H5Awrite(a, H5T_NATIVE_INT64, &v) : -1;
-  if (a >= 0) H5Aclose(a);
-  H5Sclose(sp);
-  return rc < 0 ? -1 : 0;
-}
-
-// A scalar attribute: 1 if it exists with one element (the reads below are then bounded).
-static int scalarAttr(hid_t obj, const char* name, hid_t* a) {
-  *a = -1;
-  if (H5Aexists(obj, name) <= 0) return 0;
-  *a = H5Aopen(obj, name, H5P_DEFAULT);
-  if (*a < 0) return 0;
-  hid_t sp = H5Aget_space(*a);
-  hssize_t np = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
-  if (sp >= 0) H5Sclose(sp);
-  if (np != 1) {
-    H5Aclose(*a);
-    *a = -1;
-    return 0;
-  }
-  return 1;
-}
-
-static int64_t readAttrI64(hid_t obj, const char* name, int64_t dflt) {
-  hid_t a;
-  if (!scalarAttr(obj, name, &a)) return dflt;
-  hid_t ft = H5Aget_type(a);
-  int64_t v = dflt;
-  if (ft < 0 || H5Tget_class(ft) != H5T_INTEGER || H5Aread(a, H5T_NATIVE_INT64, &v) < 0) v = dflt;
-  if (ft >= 0) H5Tclose(ft);
-  H5Aclose(a);
-  return v;
-}
-
-static void readAttrStr(hid_t obj, const char* name, char* out, size_t cap) {
-  out[0] = '\0';
-  hid_t a;
-  if (!scalarAttr(obj, name, &a)) return;
-  hid_t ft = H5Aget_type(a);
-  const bool vstr = ft >= 0 && H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0;
-  if (ft >= 0) H5Tclose(ft);
-  if (!vstr) {
-    H5Aclose(a);
-    return;
-  }
-  hid_t t = strType();
-  char* v = NULL;
-  if (H5Aread(a, t, &v) >= 0 && v) {
-    snprintf(out, cap, "%s", v);
-    hid_t sp = H5Aget_space(a);
-    H5Dvlen_reclaim(t, sp, H5P_DEFAULT, &v);
-    H5Sclose(sp);
-  }
-  H5Tclose(t);
-  H5Aclose(a);
 }
 
 // Intermediate groups of a path ("/metrics/H_peak" -> "/metrics").
@@ -554,15 +467,15 @@ int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* 
   }
   char now[32];
   utcNow(now, sizeof(now));
-  bool ok = attrStr(f, "format_name", "armsweep-shard") == 0 && attrI64(f, "format_version", 1) == 0 &&
-            attrI64(f, "shard_index", shard) == 0 && attrI64(f, "first_case", first) == 0 &&
-            attrI64(f, "n_cases", count) == 0 && attrI64(f, "complete", complete) == 0 &&
-            attrStr(f, "study_sha256", s->sha256) == 0 &&
-            attrStr(f, "study_canonical_sha256", s->canon_sha256) == 0 &&
-            attrStr(f, "inputs_sha256", s->inputs_sha256) == 0 &&
-            attrStr(f, "armsweep_version", asw_version()) == 0 &&
-            attrStr(f, "git_rev", asw_gitrev()) == 0 &&
-            attrStr(f, "build_arith", asw_buildArith()) == 0 && attrStr(f, "written_utc", now) == 0;
+  bool ok = asws_h5AttrStr(f, "format_name", "armsweep-shard") == 0 && asws_h5AttrI64(f, "format_version", 1) == 0 &&
+            asws_h5AttrI64(f, "shard_index", shard) == 0 && asws_h5AttrI64(f, "first_case", first) == 0 &&
+            asws_h5AttrI64(f, "n_cases", count) == 0 && asws_h5AttrI64(f, "complete", complete) == 0 &&
+            asws_h5AttrStr(f, "study_sha256", s->sha256) == 0 &&
+            asws_h5AttrStr(f, "study_canonical_sha256", s->canon_sha256) == 0 &&
+            asws_h5AttrStr(f, "inputs_sha256", s->inputs_sha256) == 0 &&
+            asws_h5AttrStr(f, "armsweep_version", asw_version()) == 0 &&
+            asws_h5AttrStr(f, "git_rev", asw_gitrev()) == 0 &&
+            asws_h5AttrStr(f, "build_arith", asw_buildArith()) == 0 && asws_h5AttrStr(f, "written_utc", now) == 0;
   for (int i = 0; ok && i < nout; i++) {
     hsize_t dims[kMaxRank];
     int rank = shapeOf(s, &o[i], (hsize_t)count, dims);
@@ -708,10 +621,10 @@ int asws_h5ShardAttrs(const char* path, int64_t v[3], char* inputs, size_t icap)
     H5Eclear2(H5E_DEFAULT);
     return -1;
   }
-  v[0] = readAttrI64(f, "shard_index", -1);
-  v[1] = readAttrI64(f, "first_case", -1);
-  v[2] = readAttrI64(f, "n_cases", -1);
-  if (inputs) readAttrStr(f, "inputs_sha256", inputs, icap);
+  v[0] = asws_h5ReadAttrI64(f, "shard_index", -1);
+  v[1] = asws_h5ReadAttrI64(f, "first_case", -1);
+  v[2] = asws_h5ReadAttrI64(f, "n_cases", -1);
+  if (inputs) asws_h5ReadAttrStr(f, "inputs_sha256", inputs, icap);
   H5Fclose(f);
   H5Eclear2(H5E_DEFAULT);
   return v[0] >= 0 && v[1] >= 0 && v[2] >= 0 ? 0 : -1;
@@ -729,12 +642,12 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
   }
   int rc = -1;
   char fmt[32], sha[80] = "", tsha[80] = "";
-  readAttrStr(f, "format_name", fmt, sizeof(fmt));
-  const int64_t ix = readAttrI64(f, "shard_index", -1), f0 = readAttrI64(f, "first_case", -1);
-  const int64_t n = readAttrI64(f, "n_cases", -1);
-  info->complete = readAttrI64(f, "complete", 0) == 1;
-  readAttrStr(f, "study_canonical_sha256", sha, sizeof(sha));
-  readAttrStr(f, "study_sha256", tsha, sizeof(tsha));
+  asws_h5ReadAttrStr(f, "format_name", fmt, sizeof(fmt));
+  const int64_t ix = asws_h5ReadAttrI64(f, "shard_index", -1), f0 = asws_h5ReadAttrI64(f, "first_case", -1);
+  const int64_t n = asws_h5ReadAttrI64(f, "n_cases", -1);
+  info->complete = asws_h5ReadAttrI64(f, "complete", 0) == 1;
+  asws_h5ReadAttrStr(f, "study_canonical_sha256", sha, sizeof(sha));
+  asws_h5ReadAttrStr(f, "study_sha256", tsha, sizeof(tsha));
   unsigned char* col = NULL;
   uLong* crc = NULL;
   if (strcmp(fmt, "armsweep-shard") != 0) {
@@ -866,13 +779,13 @@ int asws_h5ReadShard(const aswsStudy* s, const aswsRecord* layout, const char* p
 static int writeStrings(hid_t f, const char* path, const char* const* v, hsize_t n,
                         const char* long_name) {
   makeGroups(f, path);
-  hid_t t = strType();
+  hid_t t = asws_h5StrType();
   hid_t sp = H5Screate_simple(1, &n, NULL);
   hid_t d = H5Dcreate2(f, path, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   herr_t rc = d >= 0 && n > 0 ? H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : 0;
   if (d >= 0) {
-    attrStr(d, "units", "");  // names and text have no unit (docs/hdf5.md)
-    attrStr(d, "long_name", long_name);
+    asws_h5AttrStr(d, "units", "");  // names and text have no unit (docs/hdf5.md)
+    asws_h5AttrStr(d, "long_name", long_name);
     H5Dclose(d);
   }
   H5Sclose(sp);
@@ -888,8 +801,8 @@ static int writeNumbers(hid_t f, const char* path, hid_t ftype, hid_t mtype, int
   hid_t d = H5Dcreate2(f, path, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   herr_t rc = d >= 0 ? H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : -1;
   if (d >= 0) {
-    if (units) attrStr(d, "units", units);
-    attrStr(d, "long_name", long_name);
+    if (units) asws_h5AttrStr(d, "units", units);
+    asws_h5AttrStr(d, "long_name", long_name);
     H5Dclose(d);
   }
   H5Sclose(sp);
@@ -929,51 +842,51 @@ static int writeProvenance(hid_t f, const aswsStudy* s, const aswsProv* p) {
   snprintf(prod, sizeof(prod), "armsweep %s", asw_version());
   static const char* const envn[] = {"none", "frames", "binned"};
   int bad = 0;
-  bad |= attrStr(f, "format_name", "armsweep-results");
-  bad |= attrI64(f, "format_version", 1);
-  bad |= attrStr(f, "producer", prod);
-  bad |= attrStr(f, "armsweep_version", asw_version());
-  bad |= attrStr(f, "git_rev", asw_gitrev());
-  bad |= attrStr(f, "build_arith", asw_buildArith());
-  bad |= attrStr(f, "hdf5_version", hv);
-  bad |= attrStr(f, "nlopt_version", nv);
-  bad |= attrStr(f, "libfyaml_version", fy_library_version());
-  bad |= attrStr(f, "cgal_version", aswg_cgalVersion());
-  bad |= attrStr(f, "study_name", s->name);
-  bad |= attrStr(f, "study_sha256", s->sha256);
-  bad |= attrStr(f, "study_canonical_sha256", s->canon_sha256);
-  bad |= attrStr(f, "inputs_sha256", s->inputs_sha256);
-  bad |= attrStr(f, "model_note", s->model_note);
-  bad |= attrStr(f, "command_line", p->command_line);
-  bad |= attrI64(f, "threads", p->threads);
-  bad |= attrI64(f, "seed", (int64_t)s->seed);
-  bad |= attrStr(f, "started_utc", p->started_utc);
-  bad |= attrStr(f, "finished_utc", p->finished_utc);
-  bad |= attrStr(f, "host", host);
-  bad |= attrStr(f, "state", p->state);
-  bad |= attrI64(f, "n_cases", s->ncases);
-  bad |= attrI64(f, "n_done", p->done);
-  bad |= attrI64(f, "n_failed", p->failed);
-  bad |= attrI64(f, "shard_cases", p->shard_cases);
-  bad |= attrI64(f, "n_shards", p->nshards);
-  bad |= attrStr(f, "envelope", envn[s->envelope]);
-  bad |= attrStr(f, "dimension_order",
+  bad |= asws_h5AttrStr(f, "format_name", "armsweep-results");
+  bad |= asws_h5AttrI64(f, "format_version", 1);
+  bad |= asws_h5AttrStr(f, "producer", prod);
+  bad |= asws_h5AttrStr(f, "armsweep_version", asw_version());
+  bad |= asws_h5AttrStr(f, "git_rev", asw_gitrev());
+  bad |= asws_h5AttrStr(f, "build_arith", asw_buildArith());
+  bad |= asws_h5AttrStr(f, "hdf5_version", hv);
+  bad |= asws_h5AttrStr(f, "nlopt_version", nv);
+  bad |= asws_h5AttrStr(f, "libfyaml_version", fy_library_version());
+  bad |= asws_h5AttrStr(f, "cgal_version", aswg_cgalVersion());
+  bad |= asws_h5AttrStr(f, "study_name", s->name);
+  bad |= asws_h5AttrStr(f, "study_sha256", s->sha256);
+  bad |= asws_h5AttrStr(f, "study_canonical_sha256", s->canon_sha256);
+  bad |= asws_h5AttrStr(f, "inputs_sha256", s->inputs_sha256);
+  bad |= asws_h5AttrStr(f, "model_note", s->model_note);
+  bad |= asws_h5AttrStr(f, "command_line", p->command_line);
+  bad |= asws_h5AttrI64(f, "threads", p->threads);
+  bad |= asws_h5AttrI64(f, "seed", (int64_t)s->seed);
+  bad |= asws_h5AttrStr(f, "started_utc", p->started_utc);
+  bad |= asws_h5AttrStr(f, "finished_utc", p->finished_utc);
+  bad |= asws_h5AttrStr(f, "host", host);
+  bad |= asws_h5AttrStr(f, "state", p->state);
+  bad |= asws_h5AttrI64(f, "n_cases", s->ncases);
+  bad |= asws_h5AttrI64(f, "n_done", p->done);
+  bad |= asws_h5AttrI64(f, "n_failed", p->failed);
+  bad |= asws_h5AttrI64(f, "shard_cases", p->shard_cases);
+  bad |= asws_h5AttrI64(f, "n_shards", p->nshards);
+  bad |= asws_h5AttrStr(f, "envelope", envn[s->envelope]);
+  bad |= asws_h5AttrStr(f, "dimension_order",
                  "C order (row-major), the case dimension first; MATLAB shows the dimensions "
                  "reversed");
-  bad |= attrStr(f, "units_note", "lengths mm, angles deg, forces N, moments N*m (docs/hdf5.md)");
+  bad |= asws_h5AttrStr(f, "units_note", "lengths mm, angles deg, forces N, moments N*m (docs/hdf5.md)");
 
   // The study verbatim.
   makeGroups(f, "/study/spec_yaml");
-  hid_t t = strType(), sp = H5Screate(H5S_SCALAR);
+  hid_t t = asws_h5StrType(), sp = H5Screate(H5S_SCALAR);
   hid_t d = H5Dcreate2(f, "/study/spec_yaml", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   const char* txt = s->text ? s->text : "";
   bad |= d < 0 || H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &txt) < 0;
   if (d >= 0) {
-    attrStr(d, "sha256", s->sha256);
-    attrStr(d, "canonical_sha256", s->canon_sha256);
-    attrStr(d, "source", s->path);
-    attrStr(d, "units", "");
-    attrStr(d, "long_name", "the study file, verbatim");
+    asws_h5AttrStr(d, "sha256", s->sha256);
+    asws_h5AttrStr(d, "canonical_sha256", s->canon_sha256);
+    asws_h5AttrStr(d, "source", s->path);
+    asws_h5AttrStr(d, "units", "");
+    asws_h5AttrStr(d, "long_name", "the study file, verbatim");
     H5Dclose(d);
   }
   H5Sclose(sp);
@@ -1120,7 +1033,7 @@ static int writeTables(hid_t f, const aswsStudy* s) {
     free(c);
     hid_t d = H5Dopen2(f, "/frame", H5P_DEFAULT);
     H5DSset_scale(d, "frame");
-    attrI64(d, "rate_mHz", (int64_t)llround(s->rate * 1000));
+    asws_h5AttrI64(d, "rate_mHz", (int64_t)llround(s->rate * 1000));
     H5Dclose(d);
   }
   return bad ? -1 : 0;
@@ -1168,8 +1081,8 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
     h5Error(msg, cap, "cannot create dataset in", pack ? pack : dir);
     return -1;
   }
-  attrStr(d, "units", o->units);
-  attrStr(d, "long_name", o->long_name);
+  asws_h5AttrStr(d, "units", o->units);
+  asws_h5AttrStr(d, "long_name", o->long_name);
   if (strcmp(o->path, "/cases/status") == 0) {
     uint8_t fv[ASWS_NCASE_STATUS];
     for (int i = 0; i < ASWS_NCASE_STATUS; i++) fv[i] = (uint8_t)i;
@@ -1179,7 +1092,7 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
     H5Awrite(a, H5T_NATIVE_UINT8, fv);
     H5Aclose(a);
     H5Sclose(asp);
-    attrStr(d, "flag_meanings",
+    asws_h5AttrStr(d, "flag_meanings",
             "not_run ok joint_limit_exceeded over_capacity knob_out_of_reach did_not_converge "
             "error");
   }
@@ -1277,8 +1190,8 @@ int asws_h5BuildResults(const aswsStudy* s, const char* dir, const aswsProv* pro
   int rc = writeProvenance(f, s, prov);
   if (rc == 0) rc = writeTables(f, s);
   if (rc != 0) h5Error(msg, cap, "cannot write", tmp);
-  if (rc == 0 && pack_path) rc = attrStr(f, "packed", "self-contained copy of the run directory's results");
-  if (rc == 0 && pack_path) rc = attrStr(f, "partial", prov->partial ? prov->partial : "");
+  if (rc == 0 && pack_path) rc = asws_h5AttrStr(f, "packed", "self-contained copy of the run directory's results");
+  if (rc == 0 && pack_path) rc = asws_h5AttrStr(f, "partial", prov->partial ? prov->partial : "");
   // The case axis: a dataset of its own, mapped like the others.
   const aswsOutput* o;
   int n = asws_outputs(s, &o);

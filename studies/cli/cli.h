@@ -208,6 +208,10 @@ typedef struct CliSweepRun_ {
 int cli_sweepOpen(CliSweepRun* r, const CliSubject* subj, const char* default_model, int angle,
                   CliSweep* w, const char* out_path, const char* cmd);
 int cli_sweepOption(CliSweep* w, int ch, const char* arg);
+// Row r of nrow: the base posture with anatomical angle `angle` at its swept value, in degrees
+// and in radians.
+void cli_sweepRow(const CliSweep* w, int angle, long r, long nrow, double deg[ASW_NANAT],
+                  double u[ASW_NANAT]);
 
 // A command's output file through FILE.tmp (armsweep_io.h): *out is stdout when path is NULL,
 // else the tmp stream; refused when it is one of inputs[0..n) (NULL entries skipped).

@@ -102,7 +102,6 @@ int cmd_muscles(int argc, char** argv) {
   if (orc != CLI_EXIT_OK) return orc;
   aswModel* model = sr.model;
   const char* subject = sr.subject;
-  const long nrow = sr.nrow;
   FILE* out = sr.out;
 
   fprintf(out, "%s", cli_anatColumns[a.joint]);
@@ -110,11 +109,9 @@ int cmd_muscles(int argc, char** argv) {
   for (int i = 0; i < model->nmus; i++) cli_csvColumn(out, "arm_", model->mus[i].name, "_mm");
   fputc('\n', out);
   double len[ASW_MAXMUS], arm[ASW_MAXMUS * ASW_NDOF];
-  for (long r = 0; r < nrow; r++) {
+  for (long r = 0; r < sr.nrow; r++) {
     double deg[ASW_NANAT], u[ASW_NANAT], dxdu[ASW_NANAT][ASW_NDOF];
-    memcpy(deg, w->pose, sizeof(deg));
-    deg[a.joint] = cli_sweepValue(w->from, w->to, w->step, r, nrow);
-    cli_anatToRad(u, deg);
+    cli_sweepRow(w, a.joint, r, sr.nrow, deg, u);
     aswPose p;
     asw_poseFromAnatomical(&p, dxdu, u);
     asw_muscleGeometry(model, &p, len, arm);
@@ -133,7 +130,7 @@ int cmd_muscles(int argc, char** argv) {
   if (rc == CLI_EXIT_OK && a.out) {
     printf("muscles: %s%s%smodel '%s', %d muscles, %s from %g to %g deg, %ld angles\n",
            subject[0] ? "subject '" : "", subject, subject[0] ? "', " : "", model->name,
-           model->nmus, cli_anatColumns[a.joint], w->from, w->to, nrow);
+           model->nmus, cli_anatColumns[a.joint], w->from, w->to, sr.nrow);
     printf("  wrote %s\n", a.out);
   }
   free(model);

@@ -169,7 +169,6 @@ int cmd_strength(int argc, char** argv) {
   if (orc != CLI_EXIT_OK) return orc;
   aswModel* model = sr.model;
   const char* subject_name = sr.subject;
-  const long nrow = sr.nrow;
   FILE* out = sr.out;
   const int n = model->nmus;
   fprintf(out, "%s,torque_Nm,passive_Nm,status,limiting", cli_anatColumns[a.sweep]);
@@ -181,11 +180,9 @@ int cmd_strength(int argc, char** argv) {
   uint32_t best_lim = 0;
   long infeasible = 0;
   int rc = CLI_EXIT_OK;
-  for (long r = 0; r < nrow; r++) {
+  for (long r = 0; r < sr.nrow; r++) {
     double deg[ASW_NANAT], u[ASW_NANAT];
-    memcpy(deg, w->pose, sizeof(deg));
-    deg[a.sweep] = cli_sweepValue(w->from, w->to, w->step, r, nrow);
-    cli_anatToRad(u, deg);
+    cli_sweepRow(w, a.sweep, r, sr.nrow, deg, u);
     aswStrength st;
     if (asw_jointStrength(model, u, a.action, a.balance, &st) != ASW_OK) {
       cli_error("strength: internal error at %s = %g deg", cli_anatColumns[a.sweep], deg[a.sweep]);
@@ -222,7 +219,7 @@ int cmd_strength(int argc, char** argv) {
   if (rc == CLI_EXIT_OK) {
     fprintf(sum, "strength: %s%s%smodel '%s', %s over %s %g..%g deg (%ld angles)\n",
             subject_name[0] ? "subject '" : "", subject_name, subject_name[0] ? "', " : "",
-            model->name, asw_actionName(a.action), cli_anatColumns[a.sweep], w->from, w->to, nrow);
+            model->name, asw_actionName(a.action), cli_anatColumns[a.sweep], w->from, w->to, sr.nrow);
     if (best > -HUGE_VAL) {
       fprintf(sum, "  largest %.2f N m at %g deg; limited by", best, best_at);
       for (int i = 0; i < n; i++) {

@@ -180,3 +180,10 @@ int cli_sweepOption(CliSweep* w, int ch, const char* arg) {
       return 0;
   }
 }
+
+void cli_sweepRow(const CliSweep* w, int angle, long r, long nrow, double deg[ASW_NANAT],
+                  double u[ASW_NANAT]) {
+  memcpy(deg, w->pose, sizeof(w->pose));
+  deg[angle] = cli_sweepValue(w->from, w->to, w->step, r, nrow);
+  cli_anatToRad(u, deg);
+}

@@ -5,8 +5,7 @@ set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
 need_py h5py
 need_py numpy
-"$BIN" run "$ROOT/tests/studies/h5py.yaml" -o "$T/out" -j 2 --quiet
-rc=$?
+run_study "$ROOT/tests/studies/h5py.yaml" "$T/out"
 [ "$rc" = 0 ] || [ "$rc" = 3 ] || { echo "FAIL: run exited $rc"; exit 1; }
 csvs=()
 for i in 0 1 2; do

@@ -9,8 +9,7 @@ set -u
 need_py h5py
 need_py numpy
 
-"$BIN" run "$ROOT/tests/studies/reach.yaml" -o "$T/out" -j 2 --quiet
-rc=$?
+run_study "$ROOT/tests/studies/reach.yaml" "$T/out"
 # Exit 3: complete with failed cases (the filtered one is "knob out of reach").
 [ "$rc" = 3 ] || fail "run exited $rc, expected 3"
 $PY - "$T/out/results.h5" <<'PYEOF' || fail "results of reach.yaml"
@@ -50,8 +49,7 @@ grep -Eq '"filtered_by_reach":[[:space:]]*1,' "$T/out/run_status.json" || fail "
 # run_filtered: true, no cockpit mesh: the far case is run (its frames out of reach), the share
 # still stored, no clearance datasets.
 sed -e 's/^  cockpit_mesh:.*$/  run_filtered: true/' "$ROOT/tests/studies/reach.yaml" > "$T/run_all.yaml"
-"$BIN" run "$T/run_all.yaml" -o "$T/all" -j 2 --quiet
-rc=$?
+run_study "$T/run_all.yaml" "$T/all"
 [ "$rc" = 0 ] || [ "$rc" = 3 ] || fail "run_filtered run exited $rc"
 $PY - "$T/all/results.h5" <<'PYEOF' || fail "results with run_filtered"
 import sys, h5py

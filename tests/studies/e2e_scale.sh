@@ -35,7 +35,10 @@ secs=$(awk -F': ' '/Elapsed \(wall clock\)/ {n = split($2, a, ":"); s = 0; for (
 kb=$(awk -F': ' '/Maximum resident set size/ {print $2}' "$T/time.txt")
 echo "run --limit 2 of 10^9 cases: ${secs:-?} s, ${kb:-?} kB peak"
 awk -v s="${secs:-999}" 'BEGIN { exit !(s < 20) }'; check $? "finishes in under 20 s (${secs:-?} s)"
-[ "${kb:-999999}" -lt 204800 ]; check $? "peak memory under 200 MB (${kb:-?} kB)"
+# Under AddressSanitizer (its shadow memory and allocator quarantine count in the resident set)
+# the bound is twice as large.
+limit=204800; grep -qa __asan_init "$BIN" && limit=409600
+[ "${kb:-999999}" -lt "$limit" ]; check $? "peak memory under $((limit / 1024)) MB (${kb:-?} kB)"
 size=$(stat -c %s "$T/out/results.h5" 2>/dev/null || echo 0)
 [ "$size" -gt 0 ] && [ "$size" -lt 1000000 ]; check $? "results.h5 is small ($size bytes)"
 $PY - "$T/out/results.h5" <<'PYEOF'; check $? "h5py reads results.h5: 10^9 cases, 2 done, the rest not run"
