@@ -5,6 +5,12 @@
 #include <math.h>
 #include <string.h>
 
+// C11's CMPLX; glibc defines it through a GCC builtin that clang 14 lacks. The values here are
+// finite, so re + im * I gives the same number.
+#ifndef CMPLX
+#define CMPLX(re, im) ((double)(re) + (double)(im) * (double complex)I)
+#endif
+
 // The prewarped analog cut-off of the design: tan(pi fc / fs), moved for a forward-backward
 // run so that the squared response is 1/sqrt(2) at fc: (w / wd)^(2n) = sqrt(2) - 1 for a
 // low-pass, (wd / w)^(2n) for a high-pass.
@@ -160,7 +166,7 @@ void asws_filtfilt(const aswsSos* s, double* x, size_t n, double* work) {
 }
 
 double asws_movingPeak(const double* x, size_t n, size_t w) {
-  if (w < 1 || w > n) return NAN;
+  if (w < 1 || w > n) return (double)NAN;
   // A running sum, re-formed every 65536 samples so rounding cannot build up over hours.
   double sum = 0;
   for (size_t i = 0; i < w; i++)
@@ -180,7 +186,7 @@ double asws_movingPeak(const double* x, size_t n, size_t w) {
 }
 
 double asws_interp(const double* t, const double* y, size_t n, double u) {
-  if (n == 0 || !(u >= t[0]) || !(u <= t[n - 1])) return NAN;
+  if (n == 0 || !(u >= t[0]) || !(u <= t[n - 1])) return (double)NAN;
   if (n == 1) return y[0];
   size_t lo = 0, hi = n - 1;  // t[lo] <= u <= t[hi]
   while (hi - lo > 1) {
@@ -207,7 +213,7 @@ static double corrAt(const double* x, const double* y, size_t n, long L) {
     sy += y[k + L];
     m++;
   }
-  if (m < 3) return NAN;
+  if (m < 3) return (double)NAN;
   const double mx = sx / (double)m, my = sy / (double)m;
   double sxy = 0, sxx = 0, syy = 0;
   for (long k = lo; k < hi; k++) {
@@ -217,14 +223,14 @@ static double corrAt(const double* x, const double* y, size_t n, long L) {
     sxx += dx * dx;
     syy += dy * dy;
   }
-  if (!(sxx > 0) || !(syy > 0)) return NAN;
+  if (!(sxx > 0) || !(syy > 0)) return (double)NAN;
   return sxy / sqrt(sxx * syy);
 }
 
 double asws_xcorrLag(const double* x, const double* y, size_t n, int maxlag, double* rmax) {
   if (maxlag < 0) maxlag = 0;
   if ((size_t)maxlag >= n) maxlag = n > 0 ? (int)n - 1 : 0;
-  double best = NAN;
+  double best = (double)NAN;
   long bestL = 0;
   for (long L = -maxlag; L <= maxlag; L++) {
     const double r = corrAt(x, y, n, L);
@@ -234,7 +240,7 @@ double asws_xcorrLag(const double* x, const double* y, size_t n, int maxlag, dou
     }
   }
   if (rmax) *rmax = best;
-  if (isnan(best)) return NAN;
+  if (isnan(best)) return (double)NAN;
   double lag = (double)bestL;
   if (bestL > -maxlag && bestL < maxlag) {
     const double rm = corrAt(x, y, n, bestL - 1), rp = corrAt(x, y, n, bestL + 1);
