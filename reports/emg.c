@@ -155,9 +155,9 @@ aswStatus asws_emgAlignTimes(const double* t, const double* a, size_t n, const d
 void asws_emgMetrics(const double* t, const double* pred, const double* meas, size_t n,
                      double max_lag, aswsEmgMetrics* m) {
   m->nframes = 0;
-  m->peak_pred = m->peak_meas = m->peak_error = NAN;
-  m->t_peak_pred = m->t_peak_meas = NAN;
-  m->lag = m->xcorr = m->rms = m->r = NAN;
+  m->peak_pred = m->peak_meas = m->peak_error = (double)NAN;
+  m->t_peak_pred = m->t_peak_meas = (double)NAN;
+  m->lag = m->xcorr = m->rms = m->r = (double)NAN;
   double sp = 0, sm = 0, se = 0;
   for (size_t k = 0; k < n; k++) {
     if (isnan(pred[k]) || isnan(meas[k])) continue;
@@ -299,7 +299,7 @@ static aswStatus channelMvc(const aswsEmgOptions* o, const aswsEmgSet* set, cons
     *source = 0;
     return ASW_OK;
   }
-  double best = NAN;
+  double best = (double)NAN;
   for (int k = 0; k < set->nmvc_rec; k++) {
     const aswsEmgRec* r = &set->mvc_rec[k];
     const int c = asws_emgChannel(r, ch);
@@ -422,7 +422,7 @@ static aswStatus compareOne(const aswsEmgOptions* o, const aswsEmgSet* set, cons
   double* meas = res->meas + (size_t)k * np;
   double* sd = res->sd + (size_t)k * np;
   double* pp = res->pred + (size_t)k * np;
-  M->mvc = NAN;
+  M->mvc = (double)NAN;
   M->mvc_source = -1;
   if (o->input == ASWS_EMG_RAW || o->input == ASWS_EMG_ENVELOPE) {
     aswStatus st = channelMvc(o, set, M->channel, &M->mvc, &M->mvc_source, err);
@@ -657,7 +657,7 @@ void asws_emgSvg(aswrBuf* b, const aswsEmgResult* res, const char* title) {
       snprintf(lm, sizeof(lm), "EMG, mean of %d (%s)", res->ntrial, m->channel);
       aswrAxes ax = {
           head, "time [s]", "activation [% MVC]", res->t[0], res->t[res->n - 1], 0, top * 1.05,
-          NAN,  NULL};
+          (double)NAN,  NULL};
       aswrSeries s[2] = {{lp, x, yp, (int)res->n}, {lm, x, ym, (int)res->n}};
       aswr_bufPrintf(b, "<g transform=\"translate(0 %d)\">", kPlotH * k);
       aswr_svgLines(b, &ax, s, 2);

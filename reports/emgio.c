@@ -627,7 +627,7 @@ aswStatus asws_emgWriteEdf(const aswsEmgRec* r, const char* path, aswError* err)
     // Not biosig's defaults for EEG (an Ag-AgCl transducer, 0.16-70 Hz with a 50 Hz notch):
     // no transducer is known, and no filter beyond the sampling (DC to Nyquist, no notch).
     biosig_channel_set_transducer(ch, "");
-    biosig_channel_set_filter(ch, rate / 2, 0, NAN);
+    biosig_channel_set_filter(ch, rate / 2, 0, (double)NAN);
     biosig_channel_set_scaling(ch, m, -m, 32767, -32768);
     biosig_channel_set_datatype(ch, 3);  // int16
     biosig_channel_set_samples_per_record(ch, spr);

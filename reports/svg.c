@@ -177,7 +177,7 @@ void aswr_svgLines(aswrBuf* b, const aswrAxes* ax, const aswrSeries* s, int ns) 
     aswr_bufPuts(b, " d=\"");
     int pen = 0, any = 0;
     for (int i = 0; i < s[k].n; i++) {
-      double x = s[k].x[i], y = s[k].y[i];
+      double x = (double)s[k].x[i], y = (double)s[k].y[i];
       if (!isfinite(x) || !isfinite(y)) {
         pen = 0;
         continue;
@@ -225,7 +225,7 @@ void aswr_svgBars(aswrBuf* b, const aswrAxes* ax, const char* const* groups, int
   for (int k = 0; k < ns; k++) {
     aswr_bufPrintf(b, "<g class=\"series\" fill=\"%s\">", kColour[k % kNColour]);
     for (int g = 0; g < ng && g < s[k].n; g++) {
-      double y = s[k].y[g];
+      double y = (double)s[k].y[g];
       if (!isfinite(y)) continue;
       double X = kL + g * gw + gw * 0.1 + k * bw, Y = py(&f, y), Y0 = py(&f, f.y0);
       aswr_bufPrintf(b, "<path d=\"M%.1f %.1f H%.1f V%.1f H%.1f Z\"/>", X, Y0, X + bw * 0.92, Y, X);

@@ -1187,8 +1187,8 @@ static void readStore(Loader* L, struct fy_node* root) {
       if (b < lo) lo = b;
     }
     if (s->use_csv) {
-      lo = INFINITY;
-      hi = -INFINITY;
+      lo = (double)INFINITY;
+      hi = -(double)INFINITY;
       for (int i = 0; i < s->csv_profile.n; i++) {
         double d = aswu_toDeg(s->csv_profile.theta[i]);
         if (d < lo) lo = d;

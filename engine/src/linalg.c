@@ -38,7 +38,7 @@ aswNum aswl_qr(aswNum* Q, aswNum* R, const aswNum* A, int n, int m) {
       for (int j = k; j < n; j++) Q[i * n + j] -= s * v[j];
     }
   }
-  aswNum dmax = 0, dmin = INFINITY;
+  aswNum dmax = 0, dmin = (aswNum)INFINITY;
   for (int i = 0; i < m; i++) {
     for (int j = 0; j < m; j++) R[i * m + j] = (j >= i) ? W[i * m + j] : 0;
     aswNum d = fabs(R[i * m + i]);

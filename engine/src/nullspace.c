@@ -39,7 +39,7 @@ aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
   memcpy(ns->W, G, sizeof(ns->W));
   for (int i = 0; i < ASW_NGRIP; i++) ns->rows[i] = i;
   for (int j = 0; j < ASW_NDOF; j++) ns->cols[j] = j;
-  aswNum umax = 0, umin = INFINITY;
+  aswNum umax = 0, umin = (aswNum)INFINITY;
   for (int k = 0; k < ASW_NGRIP; k++) {
     // Column pivoting within row k (rows keep their order): 25 comparisons instead of 85.
     int bj = k;

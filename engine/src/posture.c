@@ -323,7 +323,7 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
   aswNum mu = 1;
   aswNum P[ASW_NDOF * ASW_NDOF];
   int haveP = 0, fresh = 0;
-  aswNum lastStep = INFINITY;
+  aswNum lastStep = (aswNum)INFINITY;
   if (Pio && havePio && *havePio) {
     memcpy(P, Pio, sizeof(P));
     haveP = 1;
@@ -510,7 +510,7 @@ static int coldStart(const aswModel* m, const aswOption* opt, const Target* tg, 
   static const aswNum pron[] = {-40, -90, -140};
   int found = 0, tried = 0;
   *feasible = 0;
-  *bestH = INFINITY;
+  *bestH = (aswNum)INFINITY;
   for (int i1 = 0; i1 < 2; i1++) {
     for (int i3 = 0; i3 < 2; i3++) {
       for (int ie = 0; ie < 2; ie++) {

@@ -4,7 +4,8 @@
 # Seeds: the malformed-study and malformed-model corpora, the shipped files and the inputs of
 # earlier findings (tests/fuzz/regress: each is run first, so a regression fails at once); for
 # the results fuzzers (fuzz_shard, fuzz_results) the files of a real small run in
-# tests/fuzz/seed/ and the results inputs of earlier findings (tests/fuzz/regress/*.h5). A crash,
+# tests/fuzz/seed/ and the results inputs of earlier findings (tests/fuzz/regress/*.h5); for the
+# EMG text readers (fuzz_emg) a recording and a case CSV (tests/fuzz/seed/emg_*.csv). A crash,
 # a leak or a hang (-timeout) fails the run; the failing input is left in BUILD/fuzz/.
 # FUZZ_SEED=N fixes libFuzzer's seed (CI does, so a failure there can be replayed with the same
 # seed); unset, each run draws its own.
@@ -14,12 +15,12 @@ SECONDS_ALL=${2:-60}
 cd "$(dirname "$0")/../.."
 OUT=$BUILD/fuzz
 mkdir -p "$OUT"
-LIBS="$(pkg-config --libs hdf5-serial nlopt libfyaml libcjson libcrypto) -lhdf5_hl -lglpk -lgmp -lmpfr -lz -lm -lstdc++"
+LIBS="$(pkg-config --libs hdf5-serial nlopt libfyaml libcjson libcrypto) -lhdf5_hl -lbiosig -lglpk -lgmp -lmpfr -lz -lm -lstdc++"
 CFLAGS="-std=c11 -D_XOPEN_SOURCE=700 -g -O1 -fopenmp -fsanitize=address,undefined,fuzzer \
   -fno-omit-frame-pointer -Iengine/include -Igeometry -Istudies -Ireports \
   $(pkg-config --cflags hdf5-serial libcjson)"
 # FUZZ_TARGETS chooses some (e.g. FUZZ_TARGETS="fuzz_shard fuzz_results"); SECONDS is shared out.
-targets=${FUZZ_TARGETS:-"fuzz_study fuzz_model fuzz_shard fuzz_results"}
+targets=${FUZZ_TARGETS:-"fuzz_study fuzz_model fuzz_shard fuzz_results fuzz_emg"}
 per=$(( SECONDS_ALL / $(wc -w <<<"$targets") )); [ "$per" -ge 1 ] || per=1
 for t in $targets; do
   # Link with clang++: the library holds the C++ geometry shim, whose UBSan checks (vptr)
@@ -28,7 +29,8 @@ for t in $targets; do
   clang++ -g -fopenmp -fsanitize=address,undefined,fuzzer -o "$OUT/$t" "$OUT/$t.o" \
     "$BUILD/libarmsweep.a" $LIBS
 done
-mkdir -p "$OUT/corpus_study" "$OUT/corpus_model" "$OUT/corpus_shard" "$OUT/corpus_results"
+mkdir -p "$OUT/corpus_study" "$OUT/corpus_model" "$OUT/corpus_shard" "$OUT/corpus_results" \
+  "$OUT/corpus_emg"
 cp tests/studies/bad/*.yaml studies/*.yaml tests/studies/*.yaml tests/fuzz/regress/*.yaml \
   "$OUT/corpus_study/" 2>/dev/null || true
 cp tests/engine/bad_models/*.yaml engine/models/*.yaml tests/fuzz/regress/*.yaml \
@@ -36,6 +38,7 @@ cp tests/engine/bad_models/*.yaml engine/models/*.yaml tests/fuzz/regress/*.yaml
 cp tests/fuzz/seed/shard_*.h5 tests/fuzz/regress/shard_*.h5 "$OUT/corpus_shard/" 2>/dev/null || true
 cp tests/fuzz/seed/results.h5 tests/fuzz/seed/packed.h5 tests/fuzz/seed/hand.h5 \
   tests/fuzz/regress/results_*.h5 "$OUT/corpus_results/" 2>/dev/null || true
+cp tests/fuzz/seed/emg_*.csv tests/fuzz/regress/emg_* "$OUT/corpus_emg/" 2>/dev/null || true
 # The results fuzzers find the seed study and its run through the source tree.
 export ASW_ROOT=$PWD
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}:allocator_may_return_null=1

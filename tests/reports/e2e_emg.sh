@@ -135,18 +135,16 @@ bad() {
   check $? "$what: exit $rc: $(head -c 240 err.txt)"
 }
 T1=csv/trial1.csv
-head -3 $T1 > t.csv; printf '0.0015,0,0.1\n' >> t.csv
-bad "missing column" "t.csv:4: error: 3 fields, the header has 5 (a missing column)" \
-  --emg t.csv --pred case.csv "${MAP[@]}" --mvc-file csv/mvc.csv
-head -4 $T1 > t.csv; printf '0.0005,0,0.1,0.1,0.1\n' >> t.csv
-bad "non-monotonic time" "t.csv:5: error: column 1 'time_s': 0.0005 does not come after the previous time 0.001 (time must increase)" \
-  --emg t.csv --pred case.csv "${MAP[@]}" --mvc-file csv/mvc.csv
-head -5 $T1 > t.csv; printf '0.002,0,nan,0.1,0.1\n' >> t.csv
-bad "NaN sample" "t.csv:6: error: column 3 'biceps': 'nan' is not a finite number" \
-  --emg t.csv --pred case.csv "${MAP[@]}" --mvc-file csv/mvc.csv
-head -5 $T1 > t.csv; printf '0.002,0,,0.1,0.1\n' >> t.csv
-bad "empty sample" "t.csv:6: error: column 3 'biceps': '' is empty" \
-  --emg t.csv --pred case.csv "${MAP[@]}" --mvc-file csv/mvc.csv
+# badrow N ROW WHAT WANT: the first N lines of trial 1, then ROW, as the one trial.
+badrow() {
+  head -"$1" $T1 > t.csv; printf '%s\n' "$2" >> t.csv
+  bad "$3" "$4" --emg t.csv --pred case.csv "${MAP[@]}" --mvc-file csv/mvc.csv
+}
+badrow 3 0.0015,0,0.1 "missing column" "t.csv:4: error: 3 fields, the header has 5 (a missing column)"
+badrow 4 0.0005,0,0.1,0.1,0.1 "non-monotonic time" \
+  "t.csv:5: error: column 1 'time_s': 0.0005 does not come after the previous time 0.001 (time must increase)"
+badrow 5 0.002,0,nan,0.1,0.1 "NaN sample" "t.csv:6: error: column 3 'biceps': 'nan' is not a finite number"
+badrow 5 0.002,0,,0.1,0.1 "empty sample" "t.csv:6: error: column 3 'biceps': '' is empty"
 printf 'when,biceps\n0,1\n' > t.csv
 bad "no time column" "t.csv:1: error: column 1 is 'when': the first column must be the time" \
   --emg t.csv --pred case.csv
