@@ -61,60 +61,68 @@ static double degOf(double rad) {
   return isnan(rad) ? rad : aswu_toDeg(rad);
 }
 
-int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r) {
-  clearRecord(s, r);
-  double p[ASWS_NPARAM];
+void asws_studyCase(const aswsStudy* s, int64_t idx, aswsCase* c, aswProfile* mj,
+                    double p[ASWS_NPARAM], int* subject) {
   int subj = 0;
   asws_caseParams(s, idx, p, &subj);
-  *FIELD(r, CASE, int64_t) = idx;
-  *FIELD(r, SUBJECT, int32_t) = subj;
-  for (int k = 0; k < ASWS_NPARAM; k++) *FIELD_AT(r, ASWS_OUT_P_CENTER_X + k, double) = p[k];
+  *subject = subj;
   const aswsSubject* sj = &s->subjects[subj];
   const aswModel* m = &sj->model;
 
   // Cockpit, steering angle and steering resistance in SI (units.c converts).
-  aswsCase c;
-  asws_defaultCase(&c);
-  c.model = m;
-  c.cockpit.center[0] = aswu_mm(p[ASWS_P_CENTER_X]);
-  c.cockpit.center[1] = aswu_mm(p[ASWS_P_CENTER_Y]);
-  c.cockpit.center[2] = aswu_mm(p[ASWS_P_CENTER_Z]);
-  c.cockpit.tilt = aswu_deg(p[ASWS_P_TILT]);
-  c.cockpit.radius = aswu_mm(p[ASWS_P_RADIUS]);
-  c.cockpit.knob_angle = aswu_deg(p[ASWS_P_KNOB_ANGLE]);
-  c.cockpit.knob_offset = aswu_mm(p[ASWS_P_KNOB_OFFSET]);
-  c.cockpit.knob_height = aswu_mm(p[ASWS_P_KNOB_HEIGHT]);
-  memcpy(c.cockpit.hand_axis, s->hand_axis, sizeof(c.cockpit.hand_axis));
-  c.cockpit.side = sj->side;
-  aswProfile mj;
-  c.profile = &s->csv_profile;
+  asws_defaultCase(c);
+  c->model = m;
+  c->cockpit.center[0] = aswu_mm(p[ASWS_P_CENTER_X]);
+  c->cockpit.center[1] = aswu_mm(p[ASWS_P_CENTER_Y]);
+  c->cockpit.center[2] = aswu_mm(p[ASWS_P_CENTER_Z]);
+  c->cockpit.tilt = aswu_deg(p[ASWS_P_TILT]);
+  c->cockpit.radius = aswu_mm(p[ASWS_P_RADIUS]);
+  c->cockpit.knob_angle = aswu_deg(p[ASWS_P_KNOB_ANGLE]);
+  c->cockpit.knob_offset = aswu_mm(p[ASWS_P_KNOB_OFFSET]);
+  c->cockpit.knob_height = aswu_mm(p[ASWS_P_KNOB_HEIGHT]);
+  memcpy(c->cockpit.hand_axis, s->hand_axis, sizeof(c->cockpit.hand_axis));
+  c->cockpit.side = sj->side;
+  c->profile = &s->csv_profile;
   if (!s->use_csv) {
-    asw_profileMinJerk(&mj, aswu_deg(p[ASWS_P_TURN_FROM]), aswu_deg(p[ASWS_P_TURN_TO]),
+    asw_profileMinJerk(mj, aswu_deg(p[ASWS_P_TURN_FROM]), aswu_deg(p[ASWS_P_TURN_TO]),
                        p[ASWS_P_DURATION]);
-    c.profile = &mj;
+    c->profile = mj;
   }
-  c.rate = s->rate;
-  c.nframes = asws_caseFrames(s, p);
-  c.steering.mode = s->knob_mode;
-  c.steering.torque = p[ASWS_P_TORQUE];
-  c.steering.stiffness = p[ASWS_P_STIFFNESS];
-  c.steering.damping = p[ASWS_P_DAMPING];
-  c.steering.friction = p[ASWS_P_FRICTION];
-  c.loads.criterion = s->criterion;
-  c.loads.capacity = s->capacity;
+  c->rate = s->rate;
+  c->nframes = asws_caseFrames(s, p);
+  c->steering.mode = s->knob_mode;
+  c->steering.torque = p[ASWS_P_TORQUE];
+  c->steering.stiffness = p[ASWS_P_STIFFNESS];
+  c->steering.damping = p[ASWS_P_DAMPING];
+  c->steering.friction = p[ASWS_P_FRICTION];
+  c->loads.criterion = s->criterion;
+  c->loads.capacity = s->capacity;
   // The capacity at median - 1 SD: every muscle force times 1 - sd (docs/profiles.md). A spread
   // of 1 or more has no lower strength to model; the stored margin is then NaN.
   const int low = s->capacity && s->capacity_low && sj->strength_sd > 0 && sj->strength_sd < 1;
-  c.loads.capacity_low_scale = low ? 1 - sj->strength_sd : 0;
+  c->loads.capacity_low_scale = low ? 1 - sj->strength_sd : 0;
   // Reach envelope filter (geometry: reach_filter) and cockpit clearance (geometry:
   // cockpit_mesh, with the rim of this case's own wheel as an exact torus).
   if (s->reach_filter && sj->reach) {
-    c.reach = sj->reach;
-    c.reach_margin = s->reach_margin >= 0 ? s->reach_margin : aswg_reachDefaultMargin(m);
-    c.skip_outside = !s->run_filtered;
+    c->reach = sj->reach;
+    c->reach_margin = s->reach_margin >= 0 ? s->reach_margin : aswg_reachDefaultMargin(m);
+    c->skip_outside = !s->run_filtered;
   }
-  c.clearance = s->clearance;
-  c.rim_tube = ASWG_RIM_TUBE;
+  c->clearance = s->clearance;
+  c->rim_tube = ASWG_RIM_TUBE;
+}
+
+int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r) {
+  clearRecord(s, r);
+  double p[ASWS_NPARAM];
+  int subj = 0;
+  aswsCase c;
+  aswProfile mj;
+  asws_studyCase(s, idx, &c, &mj, p, &subj);
+  *FIELD(r, CASE, int64_t) = idx;
+  *FIELD(r, SUBJECT, int32_t) = subj;
+  for (int k = 0; k < ASWS_NPARAM; k++) *FIELD_AT(r, ASWS_OUT_P_CENTER_X + k, double) = p[k];
+  const int low = c.loads.capacity_low_scale > 0;
 
   EnvFill ef = {s, s->envelope != ASWS_ENV_NONE ? FIELD(r, ENV, float) : NULL,
                 s->envelope == ASWS_ENV_FRAMES ? FIELD(r, ENV_TH, float) : NULL};

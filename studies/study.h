@@ -274,6 +274,39 @@ void asws_recordFree(aswsRecord* r);
 // Compute case idx into r (workspace d, reset here). Returns the case status.
 int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r);
 
+// The case the runner solves for index idx: its parameters p (study units: mm, deg, s, N*m),
+// its subject, and the aswsCase over the study's model, profile and geometry (mj: storage for
+// the minimum-jerk profile the case may point to; it must outlive c).
+void asws_studyCase(const aswsStudy* s, int64_t idx, aswsCase* c, aswProfile* mj,
+                    double p[ASWS_NPARAM], int* subject);
+
+// Replay of one case of a run (armsweep case --run OUT --case N): the run's own study, the
+// case as the runner built it, and its stored record, read from a shard that passed the run's
+// checks (docs/hdf5.md, "Verification").
+typedef struct aswsReplay_ {
+  aswsStudy s;
+  int64_t idx;
+  int subject;
+  double p[ASWS_NPARAM];
+  aswsCase c;
+  aswProfile mj;
+  aswsRecord stored;  // layout of the study's records; buf: the stored values of case idx
+  int status;         // stored case status (ASWS_CASE_*; 0: not run yet)
+  char shard[1200];   // the shard it was read from
+} aswsReplay;
+
+// Open case idx of run directory dir. ASW_OK; or the error in err: the run cannot be read
+// (ASW_ERR_IO), idx outside the study (ASW_ERR_RANGE), its shard deleted, damaged or not
+// written yet (ASW_ERR_INVALID).
+aswStatus asws_replayOpen(aswsReplay* r, const char* dir, int64_t idx, const char* models_dir,
+                          aswError* err);
+// Compute the case again (asws_runCase, workspace d) and compare with the stored record,
+// output by output: the number of outputs whose bytes differ (0: bit for bit), the names of
+// the first ones into diff, and the largest relative difference of their numbers. -1 when out
+// of memory.
+int asws_replayCompare(aswsReplay* r, aswData* d, char* diff, size_t cap, double* max_rel);
+void asws_replayClose(aswsReplay* r);
+
 // CRC32 of a case record (everything except the crc32 output itself).
 uint32_t asws_recordCrc(const aswsStudy* s, const aswsRecord* r, const unsigned char* rec);
 

@@ -93,6 +93,9 @@ int cli_parseVec3(const char* s, double v[3]);
 
 // Parse a whole number within lo..hi with a field name for the message; 0 on success.
 int cli_parseCount(const char* s, const char* field, long lo, long hi, long* v);
+// Whether path (existing or not: its directory is resolved) lies inside directory dir (or is
+// dir), through symbolic links too.
+int cli_insideDir(const char* path, const char* dir);
 
 // Parse a number with a field name for the message; 0 on success.
 int cli_parseNum(const char* s, const char* field, double* v);

@@ -13,24 +13,26 @@
 #include "armsweep_io.h"
 #include "armsweep_units.h"
 #include "case.h"
+#include "study.h"
 #include "reach.h"
 
 const char cmd_case_usage[] =
     "usage: armsweep case [OPTIONS] [-o OUT.csv]\n"
     "\n"
-    "Runs one steering case through the posture solver and writes one CSV row per frame:\n"
-    "time, wheel angle, status, the nine joint angles alpha1..alpha9 (Table 1), the ergonomic\n"
-    "index H (Eq. 1), residuals, and each body's pose (CoM position and orientation quaternion)\n"
-    "and velocity in the cockpit frame. A summary goes to stdout (to stderr when the CSV does).\n"
-    "Lengths in mm and angles in degrees on the command line; see docs/cli.md and\n"
-    "docs/cockpit.md for the frames.\n"
+    "One steering case, one CSV row per frame: time, wheel angle, status, alpha1..alpha9\n"
+    "(Table 1), H (Eq. 1), residuals, each body's pose and velocity in the cockpit frame, and\n"
+    "the loads. A summary goes to stdout (stderr when the CSV does). mm and degrees on the\n"
+    "command line (docs/cli.md, docs/cockpit.md).\n"
     "\n"
     CLI_CASE_OPTIONS_HELP
+    "A case of a run:\n"
+    "  --run OUT --case N    case N of the run in OUT, from the run's own study (no other case\n"
+    "                        options); the recomputed record is compared with the stored one\n"
     "Output:\n"
     "  -o, --output FILE     CSV file (written to FILE.tmp, then renamed); default stdout\n"
     "  --yes                 write a CSV estimated larger than 1 GiB (refused otherwise)\n";
 
-enum { OPT_YES = 1000 };
+enum { OPT_YES = 1000, OPT_RUN, OPT_CASE };
 
 // Largest CSV `case` writes without --yes [bytes] (docs/cli.md): a turn at 10 kHz for an hour
 // would be about 50 GB.
@@ -38,14 +40,20 @@ enum { OPT_YES = 1000 };
 
 typedef struct {
   CliCaseOptions co;
+  int ncase_opts;  // case options given (none with --run)
   const char* out;
-  int yes;  // --yes: no size limit
+  int yes;          // --yes: no size limit
+  const char* run;  // --run OUT: replay case `index` of that run
+  long index;       // --case N
+  int have_index;
 } CaseArgs;
 
 static int parseArgs(int argc, char** argv, CaseArgs* a) {
   static const struct option opts[] = {CLI_CASE_OPTIONS,
                                        {"output", required_argument, 0, 'o'},
                                        {"yes", no_argument, 0, OPT_YES},
+                                       {"run", required_argument, 0, OPT_RUN},
+                                       {"case", required_argument, 0, OPT_CASE},
                                        {0, 0, 0, 0}};
   memset(a, 0, sizeof(*a));
   cli_caseInit(&a->co);
@@ -55,15 +63,31 @@ static int parseArgs(int argc, char** argv, CaseArgs* a) {
   while ((ch = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
     const int took = cli_caseOption(&a->co, ch, optarg);
     if (took < 0) return -1;
-    if (took) continue;
+    if (took) {
+      a->ncase_opts++;
+      continue;
+    }
     switch (ch) {
       case 'o': a->out = optarg; break;
       case OPT_YES: a->yes = 1; break;
+      case OPT_RUN: a->run = optarg; break;
+      case OPT_CASE:
+        if (cli_parseCount(optarg, "--case", 0, 2147483647L, &a->index)) return -1;
+        a->have_index = 1;
+        break;
       default: return cli_badOption("case", argv);
     }
   }
   if (cli_noArguments("case", argc, argv)) return -1;
-  return cli_caseCheck(&a->co, "case");
+  if (!a->run != !a->have_index) {
+    cli_error("case: --run OUT and --case N go together (see 'armsweep help case')");
+    return -1;
+  }
+  if (a->run && a->ncase_opts) {
+    cli_error("case: --run takes the case from the run's study: no other case options");
+    return -1;
+  }
+  return a->run ? 0 : cli_caseCheck(&a->co, "case");
 }
 
 static void writeHeader(FILE* f, const aswModel* m, int loads, int clearance) {
@@ -317,6 +341,56 @@ static void printSummary(FILE* info, const CaseArgs* a, const CliCase* k,
   if (a->out) fprintf(info, "  wrote %s\n", a->out);
 }
 
+//------------------------------------------------------------------------------------------------
+// A case of a run (--run OUT --case N)
+
+// The case of the run's study as k (its model, profile and geometry belong to rp's study).
+static int replayOpen(aswsReplay* rp, CliCase* k, const CaseArgs* a) {
+  aswError err;
+  memset(k, 0, sizeof(*k));
+  const aswStatus st = asws_replayOpen(rp, a->run, a->index, cli_modelDir(), &err);
+  if (st != ASW_OK) {
+    cli_error("case: %s", err.msg);
+    return st == ASW_ERR_IO ? CLI_EXIT_IO : st == ASW_ERR_NOMEM ? CLI_EXIT_INTERNAL : CLI_EXIT_USAGE;
+  }
+  k->c = rp->c;
+  snprintf(k->subject, sizeof(k->subject), "%s", rp->s.subjects[rp->subject].name);
+  return CLI_EXIT_OK;
+}
+
+static void caseClose(CliCase* k, aswsReplay* rp) {
+  if (rp) {
+    asws_replayClose(rp);
+  } else {
+    cli_caseClose(k);
+  }
+}
+
+// The case computed again as the runner computes it, against its stored record.
+static int replayVerify(aswsReplay* rp, FILE* info) {
+  aswData* d = asw_makeData(rp->c.model);
+  char diff[600];
+  double rel = 0;
+  const int n = d ? asws_replayCompare(rp, d, diff, sizeof(diff), &rel) : -1;
+  asw_freeData(d);
+  if (n < 0) {
+    cli_error("out of memory");
+    return CLI_EXIT_INTERNAL;
+  }
+  const aswsOutput* outs;
+  const int nout = asws_outputs(&rp->s, &outs);
+  if (n == 0) {
+    fprintf(info, "  replay: case %lld of %s equals its stored record bit for bit (%d datasets, %s)\n",
+            (long long)rp->idx, rp->shard, nout, asws_caseStatusName(rp->status));
+    return CLI_EXIT_OK;
+  }
+  cli_error("case: replay of case %lld differs from its stored record (%s) in %d of %d "
+            "datasets (%s), by up to %.3g relative: the run was made by another build or "
+            "another version of its inputs (armsweep info shows which)",
+            (long long)rp->idx, rp->shard, n, nout, diff, rel);
+  return CLI_EXIT_FAILED;
+}
+
 int cmd_case(int argc, char** argv) {
   // From here on a signal stops the case cleanly (no FILE.tmp left, exit 128 + signal).
   cli_stopPolled();
@@ -328,37 +402,43 @@ int cmd_case(int argc, char** argv) {
   // The case, as a study would run it (studies/case.h), with the Eq. 4 check on every frame;
   // the reach check and the cockpit meshes before any output, so a refusal leaves nothing.
   CliCase k;
-  int erc = cli_caseOpen(&k, &a.co, "case");
+  aswsReplay rp;
+  int erc = a.run ? replayOpen(&rp, &k, &a) : cli_caseOpen(&k, &a.co, "case");
   if (erc != CLI_EXIT_OK) return erc;
   aswsCase* c = &k.c;
   c->options.check_stationarity = 1;
-  const int loads = c->solve_loads && k.model->nmus > 0;
+  const int loads = c->solve_loads && c->model->nmus > 0;
   erc = a.co.reach_check ? cli_caseReachCheck(&k, &a.co, info) : -1;
-  if (erc < 0) erc = checkEstimate(&a, c, loads, k.clearance != NULL, info);
+  if (erc < 0) erc = checkEstimate(&a, c, loads, c->clearance != NULL, info);
   if (erc < 0 && *stop) erc = 128 + *stop;
   // Output: FILE.tmp renamed on success, so no half-written CSV is left looking complete; never
-  // over one of the case's inputs (the rename would replace it).
+  // over one of the case's inputs (the rename would replace it), nor into a replayed run.
   aswioOut ao;
   FILE* out = stdout;
   if (erc < 0) {
     char mpath[4096];
     const char* inputs[3 + 2 * CLI_MAX_MESHES];
-    const int nin = cli_caseInputs(&a.co, inputs, mpath, sizeof(mpath));
-    const int orc = cli_outOpen(&ao, &out, a.out, inputs, nin, "case");
+    const int nin = a.run ? 0 : cli_caseInputs(&a.co, inputs, mpath, sizeof(mpath));
+    const int orc = a.run && a.out && cli_insideDir(a.out, a.run)
+                        ? (cli_error("case: '%s' is inside the run directory '%s': write the "
+                                     "replayed case elsewhere",
+                                     a.out, a.run),
+                           CLI_EXIT_USAGE)
+                        : cli_outOpen(&ao, &out, a.out, inputs, nin, "case");
     if (orc != CLI_EXIT_OK) erc = orc;
   }
-  aswData* d = erc < 0 ? asw_makeData(k.model) : NULL;
+  aswData* d = erc < 0 ? asw_makeData(c->model) : NULL;
   if (erc < 0 && !d) {
     cli_error("out of memory");
     if (a.out) aswio_outAbort(&ao);
     erc = CLI_EXIT_INTERNAL;
   }
   if (erc >= 0) {
-    cli_caseClose(&k);
+    caseClose(&k, a.run ? &rp : NULL);
     return erc;
   }
 
-  writeHeader(out, k.model, loads, k.clearance != NULL);
+  writeHeader(out, c->model, loads, c->clearance != NULL);
   // The frames' capacities for their median (the summary only; skipped if it cannot be had).
   RowWriter w = {out, c->cockpit.side, loads, 0, NULL, 0};
   if (loads && c->loads.capacity && c->nframes <= 10000000) {
@@ -396,6 +476,12 @@ int cmd_case(int argc, char** argv) {
       rc = CLI_EXIT_FAILED;
     }
   }
-  cli_caseClose(&k);
+  if (rc == CLI_EXIT_OK || rc == CLI_EXIT_FAILED) {
+    if (a.run) {
+      const int vrc = replayVerify(&rp, info);
+      if (vrc != CLI_EXIT_OK) rc = vrc;
+    }
+  }
+  caseClose(&k, a.run ? &rp : NULL);
   return rc;
 }

@@ -11,11 +11,13 @@
 #include <string.h>
 
 #include "cli.h"
+#include "study.h"
 #include "emg.h"
 #include "armsweep_io.h"
 
 const char cmd_emg_usage[] =
-    "usage: armsweep emg --emg FILE [--emg FILE ...] [--pred CASE.csv | CASE OPTIONS]\n"
+    "usage: armsweep emg --emg FILE [--emg FILE ...]\n"
+    "                    [--pred CASE.csv | --run OUT --case N | CASE OPTIONS]\n"
     "                    [--map CHANNEL=MUSCLE ...]\n"
     "                    [-o METRICS.csv] [--svg PLOT.svg] [--series SERIES.csv]\n"
     "                    [--input raw|envelope|percent|fraction]\n"
@@ -35,6 +37,7 @@ const char cmd_emg_usage[] =
     "  --pred CASE.csv       the prediction: time_s, theta_deg and act_<muscle> columns;\n"
     "                        without it, the case of the case options (all of 'armsweep help\n"
     "                        case' but -o and --yes; default: the default case)\n"
+    "  --run OUT --case N    the prediction: case N of the run in OUT, from its own study\n"
     "  --map CHANNEL=MUSCLE  compare EMG channel CHANNEL with muscle MUSCLE (repeatable); "
     "default:\n"
     "                        every channel named like a muscle of the prediction\n"
@@ -77,6 +80,9 @@ typedef struct {
   aswsEmgOptions o;
   CliCaseOptions co;  // the case of the prediction when there is no --pred
   int case_given;     // some case option was given
+  const char* run;    // --run OUT --case N: the prediction is that case of a run
+  long index;
+  int have_index;
 } EmgArgs;
 
 // "NAME=VALUE" split at the last '=' (channel names may hold one) into name and value.
@@ -119,6 +125,8 @@ static int parseArgs(int argc, char** argv, EmgArgs* a) {
                                        {"angle", required_argument, 0, 'a'},
                                        {"onset", required_argument, 0, 's'},
                                        {"max-lag", required_argument, 0, 'l'},
+                                       {"run", required_argument, 0, 'R'},
+                                       {"case", required_argument, 0, 'C'},
                                        {0, 0, 0, 0}};
   memset(a, 0, sizeof(*a));
   asws_emgDefaultOptions(&a->o);
@@ -213,6 +221,11 @@ static int parseArgs(int argc, char** argv, EmgArgs* a) {
       case 'l':
         if (cli_parseNum(optarg, "--max-lag", &a->o.max_lag)) return -1;
         break;
+      case 'R': a->run = optarg; break;
+      case 'C':
+        if (cli_parseCount(optarg, "--case", 0, 2147483647L, &a->index)) return -1;
+        a->have_index = 1;
+        break;
       case 'a':
         if (strlen(optarg) >= ASWS_EMG_NAME) return cli_error("--angle: channel name too long"), -1;
         snprintf(a->o.angle, sizeof(a->o.angle), "%s", optarg);
@@ -228,12 +241,15 @@ static int parseArgs(int argc, char** argv, EmgArgs* a) {
   if (a->nemg == 0) {
     return cli_error("emg: give the EMG (--emg FILE); see 'armsweep help emg'"), -1;
   }
-  if (a->pred && a->case_given) {
-    return cli_error("emg: the prediction is --pred CASE.csv or the case of the case options, "
-                     "not both"),
+  if (!a->run != !a->have_index) {
+    return cli_error("emg: --run OUT and --case N go together (see 'armsweep help emg')"), -1;
+  }
+  if ((a->pred != NULL) + a->case_given + (a->run != NULL) > 1) {
+    return cli_error("emg: the prediction is one of --pred CASE.csv, --run OUT --case N or the "
+                     "case of the case options"),
            -1;
   }
-  if (!a->pred && cli_caseCheck(&a->co, "emg")) return -1;
+  if (!a->pred && !a->run && cli_caseCheck(&a->co, "emg")) return -1;
   for (int i = 0; i < 3; i++) {
     for (int j = 0; j < i; j++) {
       if (a->out[i] && a->out[j] && strcmp(a->out[i], a->out[j]) == 0) {
@@ -251,9 +267,14 @@ static int exitOf(aswStatus st) {
 static void printSummary(const EmgArgs* a, const aswsEmgRec* trial, const aswsEmgResult* res) {
   static const char* const kInput[] = {"raw", "envelope", "% MVC", "fraction of MVC"};
   const aswsEmgOptions* o = &a->o;
+  char src[1200];
+  if (a->run) {
+    snprintf(src, sizeof(src), "of the case of the run: case %ld of %s", a->index, a->run);
+  } else {
+    snprintf(src, sizeof(src), "%s", a->pred ? a->pred : "of the case options");
+  }
   printf("emg: %d trial%s (%s %s, %.6g Hz), prediction %s (%zu frames)\n", res->ntrial,
-         res->ntrial > 1 ? "s" : "", trial[0].format, kInput[o->input], trial[0].fs,
-         a->pred ? a->pred : "of the case options", res->n);
+         res->ntrial > 1 ? "s" : "", trial[0].format, kInput[o->input], trial[0].fs, src, res->n);
   if (o->input == ASWS_EMG_RAW) {
     printf(
         "  processing: band-pass %g-%g Hz (Butterworth %d), full-wave rectification, envelope "
@@ -365,22 +386,35 @@ static void casePredFree(CasePred* p) {
 
 // Solve the case of the options into p and point pred at it. CLI_EXIT_OK or the exit code
 // after the message.
-static int solveCasePred(const CliCaseOptions* co, CliCase* k, CasePred* p, aswsEmgPred* pred) {
+// With a->run: case a->index of that run (rp holds its study until the end).
+static int solveCasePred(const EmgArgs* a, CliCase* k, aswsReplay* rp, CasePred* p,
+                         aswsEmgPred* pred) {
   memset(p, 0, sizeof(*p));
-  int rc = cli_caseOpen(k, co, "emg");
-  if (rc != CLI_EXIT_OK) return rc;
+  if (a->run) {
+    aswError rerr;
+    const aswStatus rs = asws_replayOpen(rp, a->run, a->index, cli_modelDir(), &rerr);
+    if (rs != ASW_OK) {
+      cli_error("emg: %s", rerr.msg);
+      return rs == ASW_ERR_IO ? CLI_EXIT_IO : CLI_EXIT_USAGE;
+    }
+    k->c = rp->c;
+  } else {
+    int rc = cli_caseOpen(k, &a->co, "emg");
+    if (rc != CLI_EXIT_OK) return rc;
+  }
   const aswsCase* c = &k->c;
-  if (!c->solve_loads || k->model->nmus == 0 || k->model->nmus > ASWS_EMG_MAXMUS) {
+  const aswModel* model = c->model;
+  if (!c->solve_loads || model->nmus == 0 || model->nmus > ASWS_EMG_MAXMUS) {
     cli_error("emg: the case has no activations to compare (--no-loads, or a model without "
               "muscles)");
     return CLI_EXIT_USAGE;
   }
   p->n = (size_t)c->nframes;
-  p->nmus = k->model->nmus;
+  p->nmus = model->nmus;
   p->t = malloc(sizeof(double) * p->n);
   p->theta = malloc(sizeof(double) * p->n);
   p->act = malloc(sizeof(double) * p->n * (size_t)p->nmus);
-  aswData* d = asw_makeData(k->model);
+  aswData* d = asw_makeData(model);
   aswsCaseResult r;
   aswError err;
   aswStatus st = (p->t && p->theta && p->act && d)
@@ -393,13 +427,13 @@ static int solveCasePred(const CliCaseOptions* co, CliCase* k, CasePred* p, asws
     return CLI_EXIT_INTERNAL;
   }
   memset(pred, 0, sizeof(*pred));
-  pred->source = "the case of the options";
+  pred->source = a->run ? "the case of the run" : "the case of the options";
   pred->n = p->n;
   pred->t = p->t;
   pred->theta = p->theta;
   pred->nmus = p->nmus;
   for (int m = 0; m < p->nmus; m++) {
-    pred->name[m] = k->model->mus[m].name;
+    pred->name[m] = model->mus[m].name;
     pred->act[m] = p->act + (size_t)m * p->n;
   }
   return CLI_EXIT_OK;
@@ -407,6 +441,7 @@ static int solveCasePred(const CliCaseOptions* co, CliCase* k, CasePred* p, asws
 
 int cmd_emg(int argc, char** argv) {
   CliCase k;  // the case of the options (zeroed: closing an unopened one is a no-op)
+  aswsReplay* rp = calloc(1, sizeof(aswsReplay));  // the case of a run (--run)
   CasePred cp;
   memset(&k, 0, sizeof(k));
   memset(&cp, 0, sizeof(cp));
@@ -414,7 +449,7 @@ int cmd_emg(int argc, char** argv) {
   aswsEmgRec* rec = calloc(ASWS_EMG_MAXTRIAL + ASWS_EMG_MAXMVC, sizeof(*rec));
   aswsEmgCase* cs = calloc(1, sizeof(*cs));
   int rc = CLI_EXIT_INTERNAL, nread = 0;
-  if (!a || !rec || !cs) goto done;
+  if (!a || !rec || !cs || !rp) goto done;
   rc = CLI_EXIT_USAGE;
   if (parseArgs(argc, argv, a)) goto done;
   aswError err;
@@ -428,7 +463,7 @@ int cmd_emg(int argc, char** argv) {
     st = asws_emgReadCase(cs, a->pred, &err);
     if (st == ASW_OK) asws_emgCasePred(cs, &pred);
   } else if (st == ASW_OK) {
-    rc = solveCasePred(&a->co, &k, &cp, &pred);
+    rc = solveCasePred(a, &k, rp, &cp, &pred);
     if (rc != CLI_EXIT_OK) goto done;
   }
   aswsEmgResult res;
@@ -448,7 +483,12 @@ int cmd_emg(int argc, char** argv) {
   asws_emgFreeResult(&res);
 done:
   casePredFree(&cp);
-  cli_caseClose(&k);
+  if (a && a->run) {
+    if (rp) asws_replayClose(rp);
+  } else {
+    cli_caseClose(&k);
+  }
+  free(rp);
   for (int i = 0; i < nread; i++)
     asws_emgFree(&rec[i]);
   if (cs) asws_emgFreeCase(cs);

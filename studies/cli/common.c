@@ -196,3 +196,20 @@ int cli_loadSubject(aswModel** out, char* name, size_t name_cap, aswSide* side, 
   return CLI_EXIT_OK;
 }
 
+int cli_insideDir(const char* path, const char* dir) {
+  char rdir[PATH_MAX], pdir[PATH_MAX], rp[PATH_MAX];
+  if (!realpath(dir, rdir)) return 0;
+  // The path's own directory (the file itself may not exist yet).
+  snprintf(pdir, sizeof(pdir), "%s", path);
+  char* slash = strrchr(pdir, '/');
+  if (slash == pdir) {
+    pdir[1] = '\0';
+  } else if (slash) {
+    *slash = '\0';
+  } else {
+    snprintf(pdir, sizeof(pdir), ".");
+  }
+  if (!realpath(realpath(path, rp) ? path : pdir, rp)) return 0;
+  const size_t n = strlen(rdir);
+  return strncmp(rp, rdir, n) == 0 && (rp[n] == '/' || rp[n] == '\0' || n == 1);
+}

@@ -57,6 +57,17 @@ check $((rc + $?)) "prediction from the case options equals the one from the cas
 grep -q "prediction of the case options" out.txt
 check $? "... and the summary says where the prediction came from"
 
+# 0b. The prediction as case 0 of a run (--run OUT --case N): a one-case study of the default
+# case gives the same metrics as the case options.
+printf 'study: one\nmodel: paper\ntask:\n  rate_hz: 100\n' > one.yaml
+"$BIN" run one.yaml -o R -j 1 --quiet 2> /dev/null
+"$BIN" emg $(trials csv) --mvc-file csv/mvc.csv --run R --case 0 "${MAP[@]}" -o mr.csv > outr.txt 2>&1
+rc=$?
+cmp -s mr.csv mc.csv; check $((rc + $?)) "prediction from case 0 of a run equals the one from the case options (exit $rc)"
+grep -q "prediction of the case of the run" outr.txt; check $? "... and the summary says so"
+"$BIN" emg $(trials csv) --run R --case 0 --pred case.csv > /dev/null 2> err.txt
+[ $? = 1 ] && grep -q "one of --pred" err.txt; check $? "--run with --pred refused: $(head -c 200 err.txt)"
+
 # 1. CSV trials, all three outputs.
 "$BIN" emg $(trials csv) --mvc-file csv/mvc.csv --pred case.csv "${MAP[@]}" -o m.csv \
   --svg p.svg --series s.csv > out.txt 2> err.txt
@@ -183,7 +194,7 @@ bad "--mvc with normalized input" "no MVC is applied" \
 bad "missing angle channel" "trial1.csv: error: no steering-angle channel 'wheel' (--angle); the recording's channels: angle_deg" \
   --emg $T1 --pred case.csv "${MAP[@]}" --mvc-file csv/mvc.csv --angle wheel
 bad "missing --emg" "give the EMG (--emg FILE)" --pred case.csv
-bad "--pred and case options" "the prediction is --pred CASE.csv or the case of the case options, not both" \
+bad "--pred and case options" "the prediction is one of --pred CASE.csv, --run OUT --case N or the case of the case options" \
   --emg $T1 --pred case.csv --tilt 30
 bad "a bad case option" "--tilt = 100 deg out of range" --emg $T1 "${MAP[@]}" --tilt 100
 cp case.csv same.csv
