@@ -199,7 +199,10 @@ static const char kCss[] =
     "td[data-src],td[data-missing],td.rank{text-align:right}"
     "thead th{background:#eef3f8}caption{caption-side:top;text-align:left;font-weight:bold;"
     "padding:2px 0 4px}td.pass{background:#e3f4e3;color:#0a5d0a;font-weight:bold}"
-    "td.fail{background:#fbe3e3;color:#9b1111;font-weight:bold}.tablewrap{overflow-x:auto}"
+    "td.fail{background:#fbe3e3;color:#9b1111;font-weight:bold}"
+    "td.na{background:#eeeeee;color:#444;font-weight:bold}.tablewrap{overflow-x:auto}"
+    "@media print{.tablewrap{overflow:visible}table,.tablewrap{break-inside:avoid;"
+    "page-break-inside:avoid}}"
     "figure{margin:8px 0 16px;break-inside:avoid;page-break-inside:avoid}"
     "figcaption{font-size:9pt;color:#333;max-width:760px}"
     "svg.plot{max-width:100%;height:auto;border:1px solid #ccc;background:#fff}"
@@ -258,12 +261,21 @@ static void writeHead(Rep* R) {
   struct tm tm;
   gmtime_r(&t, &tm);
   strftime(now, sizeof(now), "%Y-%m-%d %H:%M UTC", &tm);
+  // What the results are, first: a complete run, a partial one with its counts, or a copy.
+  int64_t ndone = 0;
+  for (int64_t c = 0; c < r->n; c++) ndone += r->status[c] != ASWR_ST_NOT_RUN;
   htmlf(R, "<p class=\"meta\">Results: ");
   esc(R, r->path);
   // The state is text of the results file, escaped like every other.
-  htmlf(R, " (run ");
+  htmlf(R, r->packed_utc[0] ? " (a copy made " : " (");
+  if (r->packed_utc[0]) {
+    esc(R, r->packed_utc);
+    htmlf(R, " by armsweep pack; run ");
+  } else {
+    htmlf(R, "run ");
+  }
   esc(R, r->state[0] ? r->state : "state unknown");
-  htmlf(R, ", finished ");
+  htmlf(R, ", %lld of %lld cases computed, finished ", (long long)ndone, (long long)r->n);
   esc(R, r->finished_utc[0] ? r->finished_utc : "unknown");
   htmlf(R, "). Report made %s by armsweep ", now);
   esc(R, R->o->generator && R->o->generator[0] ? R->o->generator : "(version unknown)");
@@ -352,9 +364,12 @@ static void writeSummary(Rep* R) {
         }
         j++;
       }
-      aswr_cellText(&row[j], "%s%s", pass ? "PASS" : "FAIL",
-                    r->partial[0] ? " (partial reading)" : "");
-      snprintf(row[j].cls, sizeof(row[j].cls), "%s", pass ? "pass" : "fail");
+      const int vcol = j;
+      if (c >= 0) {
+        aswr_cellText(&row[j], "%s%s", pass ? "PASS" : "FAIL",
+                      r->partial[0] ? " (partial reading)" : "");
+        snprintf(row[j].cls, sizeof(row[j].cls), "%s", pass ? "pass" : "fail");
+      }
       j++;
       for (int i = 0; i < R->nlay; i++) {
         if (c >= 0) paramCell(&row[j], R, c, R->lay[i]);
@@ -393,6 +408,9 @@ static void writeSummary(Rep* R) {
         }
         aswr_cellText(&row[j++], "%s", why);
       } else {
+        // Not a verdict: nothing was computed for this subject.
+        aswr_cellText(&row[vcol], "NOT ASSESSED");
+        snprintf(row[vcol].cls, sizeof(row[vcol].cls), "na");
         aswr_cellText(&row[j + 4 + 2 * low], "no case of this subject was run");
       }
     }

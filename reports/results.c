@@ -658,6 +658,7 @@ static int openFile(aswrResults* r, const char* path, char* msg, size_t cap) {
   asws_h5ReadAttrStr(f, "git_rev", r->git_rev, sizeof(r->git_rev));
   asws_h5ReadAttrStr(f, "started_utc", r->started_utc, sizeof(r->started_utc));
   asws_h5ReadAttrStr(f, "finished_utc", r->finished_utc, sizeof(r->finished_utc));
+  asws_h5ReadAttrStr(f, "packed_utc", r->packed_utc, sizeof(r->packed_utc));
   asws_h5ReadAttrStr(f, "envelope", r->envelope_name, sizeof(r->envelope_name));
   asws_h5ReadAttrStr(f, "command_line", r->command_line, sizeof(r->command_line));
   asws_h5ReadAttrStr(f, "hdf5_version", r->hdf5_version, sizeof(r->hdf5_version));

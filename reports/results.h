@@ -47,8 +47,9 @@ typedef struct aswrResults_ {
   int64_t fid;      // HDF5 file id (kept open for per-case reads)
 
   // Root attributes ("" when absent).
-  char study_name[128], study_sha256[80], state[32], model_note[512];
+  char study_name[128], study_sha256[80], state[160], model_note[512];
   char armsweep_version[32], git_rev[32], started_utc[32], finished_utc[32], envelope_name[16];
+  char packed_utc[32];  // a packed copy: when it was made ("" for a run's own results.h5)
   char command_line[1024], hdf5_version[32];
   int64_t n_done, n_failed;
   char* spec_yaml;  // the study verbatim (owned; "" when absent)

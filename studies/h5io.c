@@ -1192,6 +1192,7 @@ int asws_h5BuildResults(const aswsStudy* s, const char* dir, const aswsProv* pro
   if (rc != 0) h5Error(msg, cap, "cannot write", tmp);
   if (rc == 0 && pack_path) rc = asws_h5AttrStr(f, "packed", "self-contained copy of the run directory's results");
   if (rc == 0 && pack_path) rc = asws_h5AttrStr(f, "partial", prov->partial ? prov->partial : "");
+  if (rc == 0 && pack_path) rc = asws_h5AttrStr(f, "packed_utc", prov->packed_utc);
   // The case axis: a dataset of its own, mapped like the others.
   const aswsOutput* o;
   int n = asws_outputs(s, &o);

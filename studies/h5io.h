@@ -19,6 +19,7 @@ typedef struct aswsProv_ {
   char started_utc[32], finished_utc[32];
   const char* sessions;      // session lines (JSON), '\n'-separated; may be NULL
   const char* partial;       // packed: "" or what is missing from a partial copy
+  char packed_utc[32];       // packed: when the copy was made (finished_utc: the run's end)
 } aswsProv;
 
 // Silence HDF5's own error printing (messages come from h5_lastError).

@@ -253,6 +253,25 @@ static int packDestOk(const char* out_dir, const char* file, const aswsStudy* s,
   return 1;
 }
 
+// When the run's last session ended: the "finished_utc" of the last line of sessions.jsonl
+// that has one ("" when none does).
+static void lastFinished(const char* out_dir, char* out, size_t cap) {
+  out[0] = '\0';
+  char spath[4200];
+  snprintf(spath, sizeof(spath), "%s/sessions.jsonl", out_dir);
+  char* text = readFile(spath, 64u << 20, NULL);
+  for (char* line = text; line && *line;) {
+    char* nl = strchr(line, '\n');
+    if (nl) *nl = '\0';
+    cJSON* j = cJSON_Parse(line);
+    const cJSON* v = j ? cJSON_GetObjectItemCaseSensitive(j, "finished_utc") : NULL;
+    if (cJSON_IsString(v) && v->valuestring[0]) snprintf(out, cap, "%.31s", v->valuestring);
+    cJSON_Delete(j);
+    line = nl ? nl + 1 : NULL;
+  }
+  free(text);
+}
+
 int asws_pack(const char* out_dir, const char* file, int partial, FILE* msgout) {
   asws_h5Quiet();
   aswsRunCheck rc;
@@ -297,13 +316,16 @@ int asws_pack(const char* out_dir, const char* file, int partial, FILE* msgout) 
     p.done = asws_runCheckDone(&rc);
     p.failed = rc.status[ASWS_CASE_OUT_OF_REACH] + rc.status[ASWS_CASE_NO_CONVERGENCE] +
                rc.status[ASWS_CASE_ERROR];
-    p.state = note[0] ? "packed, partial" : "packed";
+    // The copy states the run's own state and end: a complete run packed is complete (the
+    // attributes packed and packed_utc say it is a copy and when it was made).
+    p.state = note[0] ? "packed, partial" : "complete";
     p.partial = note;
     snprintf(p.started_utc, sizeof(p.started_utc), "%s", rc.m.created_utc);
     time_t t = time(NULL);
     struct tm tm;
     gmtime_r(&t, &tm);
-    strftime(p.finished_utc, sizeof(p.finished_utc), "%Y-%m-%dT%H:%M:%SZ", &tm);
+    strftime(p.packed_utc, sizeof(p.packed_utc), "%Y-%m-%dT%H:%M:%SZ", &tm);
+    lastFinished(out_dir, p.finished_utc, sizeof(p.finished_utc));
     char spath[4200];
     snprintf(spath, sizeof(spath), "%s/sessions.jsonl", out_dir);
     char* sessions = readFile(spath, 64u << 20, NULL);

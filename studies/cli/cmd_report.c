@@ -111,6 +111,11 @@ static int openRun(const char* cmd, aswrResults* r, const char* dir, int partial
     if (o != ASWR_OK) {
       cli_error("%s: %s", cmd, msg);
       code = o == ASWR_EIO ? CLI_EXIT_IO : CLI_EXIT_USAGE;
+    } else if (!rc.running && strcmp(r->state, "running") == 0) {
+      // results.h5 is written "running" when a session starts; one that still says so with no
+      // armsweep holding the run's lock was stopped without its final records (killed).
+      snprintf(r->state, sizeof(r->state), "stopped before its end (killed: no armsweep runs it "
+                                           "and its last session left no final record)");
     }
   }
   free(ix);

@@ -118,6 +118,12 @@ ln -s "$T/ok/results.h5" "$T/link.h5"
 reader 1 "inside the run directory" "" -- pack "$T/ok" "$T/link.h5"
 reader 0 "" "" -- pack "$T/ok" "$T/fine.h5"
 $CMP "$T/ok/results.h5" "$T/fine.h5" > /dev/null; check $? "the packed copy holds the run's results"
+# The packed copy of a complete run is complete: its report warns of no missing cases and says
+# that it reads a copy.
+"$BIN" report "$T/fine.h5" -o "$T/fine.html" 2> /dev/null
+grep -q "a copy made .* by armsweep pack; run complete, 240 of 240 cases computed" "$T/fine.html" &&
+  ! grep -q "The run is <b>" "$T/fine.html"
+check $? "report of a packed complete run: a copy, complete, no warning"
 
 # HDF5 files on which libhdf5 1.10.8 crashes, hangs or asks for gigabytes (the fuzzers'
 # findings, tests/fuzz/regress): rank and report of such a file standing alone, and a run whose
@@ -140,6 +146,22 @@ for f in "$ROOT"/tests/fuzz/regress/shard_*.h5; do
     [ "$rc" = 2 ] && grep -q "shard_000003.h5" "$T/err.txt" "$T/out.txt"; check $? "unrecorded $(basename "$f"): ${cmd%% *} exits 2 naming the shard (exit $rc)"
   done
 done
+
+# A subject none of whose cases was run is not assessed (not FAIL), in a partial reading.
+"$BIN" run "$T/study.yaml" -o "$T/half" --limit 8 -j 2 --quiet 2> /dev/null
+"$BIN" report "$T/half" --partial -o "$T/half.md" --format md 2> /dev/null
+row=$(grep -F '| weak\_wrist |' "$T/half.md" | head -n 1)
+grep -q "NOT ASSESSED" <<<"$row" && ! grep -q "FAIL" <<<"$row"
+check $? "a subject without cases: NOT ASSESSED, no FAIL: $(head -c 160 <<<"$row")"
+# A killed run (SIGKILL: no final record; results.h5 still says "running") is reported as stopped.
+sed -e 's/rate_hz: 20/rate_hz: 400/' "$T/study.yaml" > "$T/slow.yaml"
+"$BIN" run "$T/slow.yaml" -o "$T/killed" -j 1 --quiet 2> /dev/null &
+pid=$!
+for i in $(seq 1 200); do [ -s "$T/killed/published.jsonl" ] && break; sleep 0.05; done
+kill -KILL "$pid" 2> /dev/null; wait "$pid" 2> /dev/null
+"$BIN" report "$T/killed" --partial -o "$T/killed.html" 2> /dev/null
+grep -q "stopped before its end (killed" "$T/killed.html" && ! grep -q "(run running" "$T/killed.html"
+check $? "a killed run: the report says it stopped, not that it runs"
 
 echo "e2e_verify: $fails failure(s)"
 [ "$fails" = 0 ]
