@@ -186,7 +186,15 @@ static void htmlCell(aswrBuf* b, const aswrCell* c, int th) {
   const char* tag = th ? "th" : "td";
   aswr_bufPrintf(b, "<%s%s", tag, th ? " scope=\"row\"" : "");
   if (c->cls[0]) aswr_bufPrintf(b, " class=\"%s\"", c->cls);
-  if (c->nnum == 1) {
+  if (c->nnum == 1 && c->suffix[0] && c->num[0].text[0]) {
+    // The number in its own span with its source, the words after it outside.
+    aswr_bufPuts(b, "><span");
+    htmlNumAttrs(b, &c->num[0]);
+    aswr_bufPuts(b, ">");
+    htmlNumText(b, c->num[0].text);
+    aswr_bufPuts(b, "</span> ");
+    aswr_bufEsc(b, c->suffix);
+  } else if (c->nnum == 1) {
     htmlNumAttrs(b, &c->num[0]);
     if (!c->num[0].text[0]) aswr_bufPuts(b, " data-missing=\"1\"");
     aswr_bufPuts(b, ">");
@@ -237,7 +245,8 @@ static void cellPlain(char* out, size_t cap, const aswrCell* c) {
   if (c->nnum == 0) {
     snprintf(out, cap, "%s", c->text);
   } else if (c->nnum == 1) {
-    snprintf(out, cap, "%s", c->num[0].text);
+    snprintf(out, cap, "%s%s%s", c->num[0].text, c->suffix[0] && c->num[0].text[0] ? " " : "",
+             c->num[0].text[0] ? c->suffix : "");
   } else {
     snprintf(out, cap, "%s .. %s", c->num[0].text, c->num[1].text);
   }

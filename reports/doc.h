@@ -40,6 +40,7 @@ typedef struct aswrCell_ {
   int nnum;        // 1 or 2 numbers (joined by " … ") instead of text
   aswrNum num[ASWR_CELL_NUMS];
   char cls[16];  // CSS class ("pass", "fail", "rank", ...)
+  char suffix[32];  // words after a single number, e.g. "(3 o'clock)" ("" for none)
 } aswrCell;
 
 typedef struct aswrTable_ {

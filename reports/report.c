@@ -107,10 +107,28 @@ static void head(aswrTable* t, int j, const char* plain, const char* unit) {
   }
 }
 
+// A knob angle [deg, counterclockwise seen by the driver from 12 o'clock] as a position on the
+// clock face: "(3 o'clock)" for -90, "(2:30)" for -75 (to the nearest five minutes).
+static void clockText(char* out, size_t cap, double deg) {
+  out[0] = '\0';
+  if (!isfinite(deg)) return;
+  long minutes = lround(fmod(fmod(-deg / 30.0 * 60.0, 720.0) + 720.0, 720.0) / 5.0) * 5;
+  minutes %= 720;
+  long h = minutes / 60, m = minutes % 60;
+  if (h == 0) h = 12;
+  if (m == 0) {
+    snprintf(out, cap, "(%ld o'clock)", h);
+  } else {
+    snprintf(out, cap, "(%ld:%02ld)", h, m);
+  }
+}
+
 static void paramCell(aswrCell* c, const Rep* R, int64_t cs, int k) {
   char src[96];
   snprintf(src, sizeof(src), "/cases/%s", R->r->param[k]);
-  aswr_cellNum(c, aswr_param(R->r, cs, k), paramName(R->r, k).dec, src, cs, -1, 1.0);
+  const double v = aswr_param(R->r, cs, k);
+  aswr_cellNum(c, v, paramName(R->r, k).dec, src, cs, -1, 1.0);
+  if (strcmp(R->r->param[k], "knob_angle_deg") == 0) clockText(c->suffix, sizeof(c->suffix), v);
 }
 
 // "knob position -90°, knob height 30 mm" for plot titles (not in tables).
@@ -122,8 +140,13 @@ static void layoutText(char* out, size_t cap, const Rep* R, int64_t c) {
     aswr_fmtNum(v, sizeof(v), aswr_param(R->r, c, R->lay[i]), p.dec);
     size_t len = strlen(out);
     int deg = strcmp(p.unit, "\xc2\xb0") == 0;
-    snprintf(out + len, cap - len, "%s%s %s%s%s", i ? ", " : "", p.plain, v, deg ? "" : " ",
-             p.unit);
+    char clock[32] = "";
+    if (strcmp(R->r->param[R->lay[i]], "knob_angle_deg") == 0) {
+      clock[0] = ' ';
+      clockText(clock + 1, sizeof(clock) - 1, aswr_param(R->r, c, R->lay[i]));
+    }
+    snprintf(out + len, cap - len, "%s%s %s%s%s%s", i ? ", " : "", p.plain, v, deg ? "" : " ",
+             p.unit, clock);
   }
 }
 

@@ -101,6 +101,15 @@ def check_numbers(res, root):
                                            (shown, e.get("data-src"), e.get("data-idx"), v))
             checked += 1
             rest = rest.replace(shown, "", 1)
+        # A knob angle's clock position after it: it must be that angle's (counterclockwise
+        # seen by the driver from 12 o'clock, to the nearest five minutes).
+        m = re.search(r"\((\d{1,2})(?: o'clock|:(\d\d))\)", rest)
+        if m and srcs and srcs[0].get("data-src") == "/cases/knob_angle_deg":
+            deg = float(res.value(srcs[0].get("data-src"), srcs[0].get("data-idx"), None))
+            minutes = int(round(((-deg / 30.0 * 60.0) % 720.0) / 5.0)) * 5 % 720
+            h, mm = divmod(minutes, 60)
+            assert (int(m.group(1)), int(m.group(2) or 0)) == (h or 12, mm), (deg, m.group(0))
+            rest = rest.replace(m.group(0), "", 1)
         if td.get("data-missing"):
             rest = rest.replace("\u2014", "")
         if td.get("class") == "rank":
