@@ -123,6 +123,21 @@ static void clockText(char* out, size_t cap, double deg) {
   }
 }
 
+// Above this peak demand a percentage reads as a measurement; the cell says how many times the
+// available strength the task would need instead.
+#define DEMAND_SHOWN_MAX 2.0
+
+// Peak demand: "84.9" [%], or over DEMAND_SHOWN_MAX "141.9" with "x the strength available
+// (over capacity)" after it (the number keeps its source, /metrics/demand_peak unscaled).
+static void demandCell(aswrCell* c, double demand, int64_t cs) {
+  if (isfinite(demand) && demand > DEMAND_SHOWN_MAX) {
+    aswr_cellNum(c, demand, 1, ASWS_PATH(DEM), cs, -1, 1);
+    snprintf(c->suffix, sizeof(c->suffix), "\xc3\x97 the strength (over capacity)");
+  } else {
+    aswr_cellNum(c, demand * 100, 1, ASWS_PATH(DEM), cs, -1, 100);
+  }
+}
+
 static void paramCell(aswrCell* c, const Rep* R, int64_t cs, int k) {
   char src[96];
   snprintf(src, sizeof(src), "/cases/%s", R->r->param[k]);
@@ -399,7 +414,7 @@ static void writeSummary(Rep* R) {
         j++;
       }
       if (c >= 0) {
-        aswr_cellNum(&row[j++], r->demand[c] * 100, 1, ASWS_PATH(DEM), c, -1, 100);
+        demandCell(&row[j++], r->demand[c], c);
         aswr_cellNum(&row[j++], r->margin[c], 2, ASWS_PATH(MARGIN), c, -1, 1);
         aswr_cellNum(&row[j++], r->margin_th[c], 0, ASWS_PATH(MARGIN_TH), c, -1, 1);
         if (low) {
@@ -705,7 +720,7 @@ static void bestTable(Rep* R, int s, const int64_t* cs, int nc, int usable) {
       paramCell(&row[j++], R, c, R->task[k]);
     for (int k = 0; k < R->nlay; k++)
       paramCell(&row[j++], R, c, R->lay[k]);
-    aswr_cellNum(&row[j++], r->demand[c] * 100, 1, ASWS_PATH(DEM), c, -1, 100);
+    demandCell(&row[j++], r->demand[c], c);
     aswr_cellNum(&row[j++], r->demand_th[c], 0, ASWS_PATH(DEM_TH), c, -1, 1);
     aswr_cellNum(&row[j++], r->margin[c], 2, ASWS_PATH(MARGIN), c, -1, 1);
     aswr_cellNum(&row[j++], r->margin_th[c], 0, ASWS_PATH(MARGIN_TH), c, -1, 1);
@@ -763,7 +778,7 @@ static void passFail(Rep* R, int s) {
     aswr_cellNum(&row[j++], r->torque_req[c], 2, ASWS_PATH(TORQUE), c, -1, 1);
     aswr_cellNum(&row[j++], r->margin[c], 2, ASWS_PATH(MARGIN), c, -1, 1);
     aswr_cellNum(&row[j++], r->margin_th[c], 0, ASWS_PATH(MARGIN_TH), c, -1, 1);
-    aswr_cellNum(&row[j++], r->demand[c] * 100, 1, ASWS_PATH(DEM), c, -1, 100);
+    demandCell(&row[j++], r->demand[c], c);
     aswr_cellNum(&row[j++], (double)c, 0, ASWS_PATH(CASE), c, -1, 1);
     char why[200] = "";
     if (!pass) aswr_reasonWords(why, sizeof(why), R->rk.excl[c]);
@@ -902,7 +917,10 @@ static void activationPlots(Rep* R, const int64_t* cs, int nc, int usable) {
       R->oom = 1;
       return;
     }
-    double xmin = (double)INFINITY, xmax = -(double)INFINITY, ymax = 10;
+    double xmin = (double)INFINITY, xmax = -(double)INFINITY, ymax = 10, peak = 0;
+    // Activations above the display ceiling are drawn at it (an axis to 100,000 % would flatten
+    // every other line); the caption says so and gives the peak.
+    const float ceiling = (float)(DEMAND_SHOWN_MAX * 100);
     for (int k = 0; k < nm; k++) {
       snprintf(names[k], sizeof(names[k]), "%s", r->muscle[idx[k]]);
       for (char* q = names[k]; *q; q++) {
@@ -910,12 +928,14 @@ static void activationPlots(Rep* R, const int64_t* cs, int nc, int usable) {
       }
       for (int f = 0; f < nrow; f++) {
         float a = R->act[(size_t)f * (size_t)r->nmus + (size_t)idx[k]];
-        ys[(size_t)k * (size_t)nrow + (size_t)f] = isfinite(a) ? a * 100.0f : NAN;
+        ys[(size_t)k * (size_t)nrow + (size_t)f] =
+            isfinite(a) ? (a * 100.0f > ceiling ? ceiling : a * 100.0f) : NAN;
         double x = (double)R->th[f];
         if (isfinite(a) && isfinite(x)) {
           if (x < xmin) xmin = x;
           if (x > xmax) xmax = x;
-          if ((double)a * 100.0 > ymax) ymax = (double)a * 100.0;
+          if ((double)a * 100.0 > peak) peak = (double)a * 100.0;
+          if ((double)a * 100.0 > ymax) ymax = fmin((double)a * 100.0, (double)ceiling);
         }
       }
       s[k].name = names[k];
@@ -946,14 +966,21 @@ static void activationPlots(Rep* R, const int64_t* cs, int nc, int usable) {
                    "full effort (100 %)"};
     htmlf(R, "<figure class=\"activation\">");
     if (R->d->format == ASWR_FMT_HTML) aswr_svgLines(&R->d->out, &ax, s, nm);
-    char cap[900];
+    char cap[1100], clip[200] = "";
+    if (peak > (double)ceiling) {
+      snprintf(clip, sizeof(clip),
+               " Values above %.0f %% are drawn at %.0f %% (the line runs along the top); the "
+               "highest is %.0f %%, %.0f times the strength available.",
+               (double)ceiling, (double)ceiling, peak, peak / 100);
+    }
     snprintf(
         cap, sizeof(cap),
         "Activation of the %d most active muscles over the turn, case %lld (%s)%s. "
         "Above 100 %% the load cannot be carried (over capacity): the activations shown "
-        "there are the smallest common ceiling that would balance it.",
+        "there are the smallest common ceiling that would balance it.%s",
         nm, (long long)c, lay,
-        r->env == ASWR_ENV_BINNED ? " (the results store the peak in each wheel-angle bin)" : "");
+        r->env == ASWR_ENV_BINNED ? " (the results store the peak in each wheel-angle bin)" : "",
+        clip);
     figure(R, cap);
     free(ys);
   }
@@ -1248,7 +1275,7 @@ static void excludedTable(Rep* R, int s) {
     char why[200];
     aswr_reasonWords(why, sizeof(why), rk->excl[c]);
     aswr_cellText(&row[j++], "%s", why);
-    aswr_cellNum(&row[j++], r->demand[c] * 100, 1, ASWS_PATH(DEM), c, -1, 100);
+    demandCell(&row[j++], r->demand[c], c);
     aswr_cellNum(&row[j++], r->margin[c], 2, ASWS_PATH(MARGIN), c, -1, 1);
     aswr_cellNum(&row[j++], r->margin_th[c], 0, ASWS_PATH(MARGIN_TH), c, -1, 1);
     aswr_cellNum(&row[j++], r->fcount[(size_t)c * ASWR_NFS + ASWR_FS_OVER_CAPACITY], 0,

@@ -58,6 +58,14 @@ assert verdict["brachial_plexus_upper"] == {"FAIL"}, verdict
 assert len(verdict) == 6, verdict
 print("verdicts:", {k: "/".join(sorted(v)) for k, v in verdict.items()})
 PYEOF
+# Over capacity far beyond the strength: the demand in times the strength, not a percentage of
+# tens of thousands; the activation plots clipped at 200 % and the caption saying so.
+grep -q "× the strength (over capacity)" "$T/disability-profiles.html" ||
+  fail "disability: no demand shown as times the strength"
+grep -q "Values above 200 % are drawn at 200 %" "$T/disability-profiles.html" ||
+  fail "disability: no clipped activation plot"
+! grep -Eq '[0-9]{5}\.[0-9] %|[0-9]{2},[0-9]{3} %' "$T/disability-profiles.md" ||
+  fail "disability: a demand of tens of thousands of per cent in the Markdown report"
 cp "$T/disability-profiles.html" "$ART/report.html"
 cp "$T/paper-reproduction.html" "$ART/report-paper.html"
 echo "reports of the shipped studies: valid, self-contained, numbers match results.h5"
