@@ -500,6 +500,19 @@ static void writeStudy(Rep* R) {
            r->study_name, (long long)r->n, r->nsub, r->nsub == 1 ? "" : "s", crit, r->subj_model[0],
            r->model_note[0] ? " " : "", r->model_note);
   aswr_docPara(R->d, p, 1);
+  for (int s = 0; s < r->nsub; s++) {
+    if (strcmp(r->subj_model[s], "paper") != 0) continue;
+    aswr_docPara(R->d,
+                 "The paper model is the reproduction of Pennestr\xc3\xac et al. (2007) with its "
+                 "published muscle data. It is over capacity on ordinary turns even for a healthy "
+                 "arm (its muscle set lacks prime movers and its strengths were never compared "
+                 "with people: docs/validation.md \xc2\xa7" "1\xe2\x80\x93" "3), so its FAIL is a "
+                 "finding about the paper's data, not about the subject. For design and "
+                 "assessment use the corrected model (model: corrected), calibrated to measured "
+                 "strength.",
+                 1);
+    break;
+  }
   if (first >= 0) {
     int kf = aswr_paramIndex(r, "turn_from_deg"), kt = aswr_paramIndex(r, "turn_to_deg");
     int kd = aswr_paramIndex(r, "duration_s");

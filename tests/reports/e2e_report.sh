@@ -43,6 +43,10 @@ done
 grep -q 'class="fail">FAIL' "$T/paper-reproduction.html" || fail "paper reproduction: no FAIL"
 grep -q 'Closest layouts' "$T/paper-reproduction.html" || fail "paper reproduction: no closest layouts"
 grep -q "over capacity" "$T/paper-reproduction.html" || fail "paper reproduction: reason"
+grep -q "The paper model is the reproduction of Pennestr" "$T/paper-reproduction.html" ||
+  fail "paper reproduction: the FAIL of the paper model is not explained"
+! grep -q "The paper model is the reproduction" "$T/disability-profiles.html" ||
+  fail "disability profiles (corrected model): the paper model's note where it does not apply"
 # Disability profiles: the reference subject passes; the upper brachial plexus profile
 # (no deltoid, supraspinatus, elbow flexors) cannot steer with any layout.
 $PY - "$T/disability-profiles.html" <<'PYEOF' || fail "disability verdicts"
