@@ -338,6 +338,16 @@ void asws_h5PackFree(aswsPacked* pk) {
   memset(pk, 0, sizeof(*pk));
 }
 
+// The shape of output o for count cases and the rows of its chunks; 0 when the dataset is
+// compact (unchunked, unfiltered: not packed).
+static int chunkedShape(const aswsStudy* s, const aswsOutput* o, int count, hsize_t dims[],
+                        hsize_t* rows) {
+  const int rank = shapeOf(s, o, (hsize_t)count, dims);
+  if (isCompact(o, rank, dims)) return 0;
+  *rows = chunkRows(o, rank, dims);
+  return rank;
+}
+
 int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
                      const unsigned char* recs, aswsPacked* pk) {
   memset(pk, 0, sizeof(*pk));
@@ -353,10 +363,8 @@ int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
   size_t cap = 0, maxraw = 0;
   int nchunk = 0;
   for (int i = 0; i < nout; i++) {
-    hsize_t dims[kMaxRank];
-    const int rank = shapeOf(s, &o[i], (hsize_t)count, dims);
-    if (isCompact(&o[i], rank, dims)) continue;
-    const hsize_t rows = chunkRows(&o[i], rank, dims);
+    hsize_t dims[kMaxRank], rows;
+    if (!chunkedShape(s, &o[i], count, dims, &rows)) continue;
     const size_t raw = (size_t)rows * asws_typeSize(o[i].type) * asws_outputInner(s, &o[i]);
     const int nc = (int)((dims[0] + rows - 1) / rows);
     nchunk += nc;
@@ -375,10 +383,8 @@ int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
   unsigned char* shuf = raw + maxraw;
   size_t used = 0;
   for (int i = 0; i < nout; i++) {
-    hsize_t dims[kMaxRank];
-    const int rank = shapeOf(s, &o[i], (hsize_t)count, dims);
-    if (isCompact(&o[i], rank, dims)) continue;
-    const hsize_t rows = chunkRows(&o[i], rank, dims);
+    hsize_t dims[kMaxRank], rows;
+    if (!chunkedShape(s, &o[i], count, dims, &rows)) continue;
     const size_t es = asws_typeSize(o[i].type), nb = es * asws_outputInner(s, &o[i]);
     unsigned char fill[8];
     fillValue(&o[i], fill);

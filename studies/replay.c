@@ -80,34 +80,23 @@ aswStatus asws_replayOpen(aswsReplay* r, const char* dir, int64_t idx, const cha
 
 // The value of element k of output o in a record, as a double (for the size of a difference).
 static double valueAt(const aswsOutput* o, const unsigned char* at, size_t k) {
+  const size_t w = asws_typeSize(o->type);
+  union {
+    double f64;
+    float f32;
+    int64_t i64;
+    int32_t i32;
+    uint32_t u32;
+    uint8_t u8;
+  } v;
+  memcpy(&v, at + w * k, w);
   switch (o->type) {
-    case ASWS_F64: {
-      double v;
-      memcpy(&v, at + 8 * k, 8);
-      return v;
-    }
-    case ASWS_F32: {
-      float v;
-      memcpy(&v, at + 4 * k, 4);
-      return (double)v;
-    }
-    case ASWS_I64: {
-      int64_t v;
-      memcpy(&v, at + 8 * k, 8);
-      return (double)v;
-    }
-    case ASWS_I32: {
-      int32_t v;
-      memcpy(&v, at + 4 * k, 4);
-      return (double)v;
-    }
-    case ASWS_U32: {
-      uint32_t v;
-      memcpy(&v, at + 4 * k, 4);
-      return (double)v;
-    }
-    case ASWS_U8:
-      return (double)at[k];
+    case ASWS_F64: return v.f64;
+    case ASWS_F32: return (double)v.f32;
+    case ASWS_I64: return (double)v.i64;
+    case ASWS_I32: return (double)v.i32;
+    case ASWS_U32: return (double)v.u32;
+    case ASWS_U8: return (double)v.u8;
   }
   return 0;
 }
