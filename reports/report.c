@@ -239,6 +239,7 @@ static const char kCss[] =
     "padding:2px 0 4px}td.pass{background:#e3f4e3;color:#0a5d0a;font-weight:bold}"
     "td.fail{background:#fbe3e3;color:#9b1111;font-weight:bold}"
     "td.na{background:#eeeeee;color:#444;font-weight:bold}.tablewrap{overflow-x:auto}"
+    "td.green{background:#e3f4e3;color:#0a5d0a}td.amber{background:#fdf0d5;color:#7a4b00}"
     "@media print{.tablewrap{overflow:visible}table,.tablewrap{break-inside:avoid;"
     "page-break-inside:avoid}}"
     "figure{margin:8px 0 16px;break-inside:avoid;page-break-inside:avoid}"
@@ -340,6 +341,28 @@ static void writeHead(Rep* R) {
         "<li><a href=\"#provenance\">Provenance</a></li></ul></nav></header>\n");
 }
 
+// The graded verdict of a layout (docs/reports.md, "Grades"): red when it fails; amber when it
+// passes but the peak demand is above GRADE_DEMAND_AMBER, a frame lies outside the joint
+// ranges, or it fails for a person of the profile at mean - 1 SD strength; else green. why:
+// the reasons in words (no numbers: the table gives them with their sources).
+#define GRADE_DEMAND_AMBER 0.5
+static const char* gradeOf(const aswrResults* r, int64_t c, int pass, char* why, size_t cap) {
+  why[0] = '\0';
+  if (!pass) return "RED";
+  size_t n = 0;
+  if (r->demand[c] > GRADE_DEMAND_AMBER) {
+    n += (size_t)snprintf(why + n, cap - n, "%sdemand above half the strength", n ? "; " : "");
+  }
+  if (n < cap && r->fcount[(size_t)c * ASWR_NFS + ASWR_FS_JOINT_LIMIT] > 0) {
+    n += (size_t)snprintf(why + n, cap - n, "%sjoint ranges exceeded", n ? "; " : "");
+  }
+  if (n < cap && r->margin_low && !(r->margin_low[c] >= 0)) {
+    n += (size_t)snprintf(why + n, cap - n, "%sfails for a weaker person of the profile",
+                          n ? "; " : "");
+  }
+  return why[0] ? "AMBER" : "GREEN";
+}
+
 static void writeSummary(Rep* R) {
   const aswrResults* r = R->r;
   htmlf(R, "<section id=\"summary-section\">");
@@ -363,7 +386,7 @@ static void writeSummary(Rep* R) {
                  1);
   }
   aswrTable t;
-  int ncol = 1 + R->ntask + 1 + R->nlay + 5 + 2 * low;
+  int ncol = 1 + R->ntask + 2 + R->nlay + 5 + 2 * low;
   aswr_tableInit(&t, "summary", "Verdict per subject", ncol);
   t.rowhead = 1;
   int j = 0;
@@ -373,6 +396,7 @@ static void writeSummary(Rep* R) {
     head(&t, j++, p.plain, p.unit);
   }
   head(&t, j++, "verdict (mean strength)", NULL);
+  head(&t, j++, "grade", NULL);
   for (int i = 0; i < R->nlay; i++) {
     ParamName p = paramName(r, R->lay[i]);
     head(&t, j++, p.plain, p.unit);
@@ -407,8 +431,14 @@ static void writeSummary(Rep* R) {
         aswr_cellText(&row[j], "%s%s", pass ? "PASS" : "FAIL",
                       r->partial[0] ? " (partial reading)" : "");
         snprintf(row[j].cls, sizeof(row[j].cls), "%s", pass ? "pass" : "fail");
+        char why[200];
+        const char* grade = gradeOf(r, c, pass, why, sizeof(why));
+        aswr_cellText(&row[j + 1], "%s%s%s%s", grade, why[0] ? ": " : "", why,
+                      r->partial[0] ? " (partial reading)" : "");
+        snprintf(row[j + 1].cls, sizeof(row[j + 1].cls), "%s",
+                 grade[0] == 'G' ? "green" : grade[0] == 'A' ? "amber" : "fail");
       }
-      j++;
+      j += 2;
       for (int i = 0; i < R->nlay; i++) {
         if (c >= 0) paramCell(&row[j], R, c, R->lay[i]);
         j++;

@@ -158,6 +158,21 @@ def check_tables(res, root):
                     low = text_of(r[i])
                     want = res.usable(c) and res.margin_low[c] >= 0
                     assert low.startswith("PASS" if want else "FAIL"), (c, low, res.margin_low[c])
+                if tid == "t-summary":
+                    # The grade (docs/reports.md, "Grades"), from the results alone.
+                    grade = text_of(r[col("grade")])
+                    reasons = []
+                    if res.usable(c):
+                        if res.demand[c] > 0.5:
+                            reasons.append("demand above half the strength")
+                        if res.fs[c][1] > 0:
+                            reasons.append("joint ranges exceeded")
+                        if res.margin_low is not None and not res.margin_low[c] >= 0:
+                            reasons.append("fails for a weaker person of the profile")
+                        want = "AMBER: " + "; ".join(reasons) if reasons else "GREEN"
+                    else:
+                        want = "RED"
+                    assert grade.split(" (partial")[0] == want, (c, grade, want)
         if tid == "t-closest_layouts":
             for r in cells:
                 assert not res.usable(case_of(r))
