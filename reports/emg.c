@@ -34,7 +34,7 @@ void asws_emgDefaultOptions(aswsEmgOptions* o) {
 }
 
 // Short names within this file (emgmsg.h); messages here name a file or an option, no line.
-#define fail(err, code, where, ...) asws_emgFail(err, code, where, 0, __VA_ARGS__)
+#define fail(err, code, where, ...) ASWS_EMG_FAIL(err, code, where, 0, __VA_ARGS__)
 #define show                        asws_emgShow
 
 // "a, b, c" of names (printable), truncated to fit cap.

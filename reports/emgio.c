@@ -55,7 +55,7 @@ aswsShown asws_emgShow(const char* s) {
 }
 
 // Short names within this file.
-#define fail asws_emgFail
+#define fail ASWS_EMG_FAIL
 #define show asws_emgShow
 
 static int endsWith(const char* s, const char* suffix) {
@@ -603,16 +603,16 @@ aswStatus asws_emgWriteEdf(const aswsEmgRec* r, const char* path, aswError* err)
   biosig_set_filetype(h, EDF);  // biosig writes EDF+ (continuous)
   biosig_set_samplerate(h, rate);
   biosig_set_number_of_samples(h, (ssize_t)(r->n / spr), (ssize_t)spr);
-  // constructHDR records the login name as the technician; the setter takes over the pointer
-  // (destructHDR frees it), so the old string is freed here and a copy handed over.
+  // constructHDR records the login name as the technician and destructHDR frees the field, so
+  // the old string is freed here and a copy stored in its place (what biosig_set_technician
+  // does; stored directly, the handover of the copy is plain to see).
   char* tech = strdup("armsweep");
   if (!tech) {
     st = fail(err, ASW_ERR_NOMEM, path, 0, "out of memory");
     goto out;
   }
   free(h->ID.Technician);
-  h->ID.Technician = NULL;
-  biosig_set_technician(h, tech);
+  h->ID.Technician = tech;
   for (int c = 0; c < r->nch; c++) {
     CHANNEL_TYPE* ch = biosig_get_channel(h, c);
     const double* x = r->x + (size_t)c * r->n;
@@ -684,7 +684,7 @@ aswStatus asws_emgReadCase(aswsEmgCase* cs, const char* path, aswError* err) {
   if (st != ASW_OK) return st;
   char** f = csv.f;
   int nf = 0, ct = -1, cth = -1;
-  int cact[ASWS_EMG_MAXMUS];
+  int cact[ASWS_EMG_MAXMUS] = {0};  // [0, cs->nmus) set from the header
   nf = splitFields(s, ',', f, kMaxFields);
   if (nf < 0) {
     st = fail(err, ASW_ERR_PARSE, path, csv.line, "%s in the header",

@@ -15,5 +15,10 @@ aswsShown asws_emgShow(const char* s);
 // option, shown printable) and ":line" when line > 0; returns code.
 aswStatus asws_emgFail(aswError* err, aswStatus code, const char* where, int line, const char* fmt,
                        ...) __attribute__((format(printf, 5, 6)));
+// asws_emgFail as an expression whose value is `code` for all to see: the static analyzer does
+// not follow a variadic call, and would otherwise take a failure for one that returned ASW_OK.
+// `code` is evaluated twice (give it no side effects).
+#define ASWS_EMG_FAIL(err, code, where, line, ...) \
+  (asws_emgFail(err, code, where, line, __VA_ARGS__), (code))
 
 #endif  // ASW_EMGMSG_H

@@ -546,7 +546,6 @@ static void writeSubjects(Rep* R) {
     } else {
       snprintf(p + len, sizeof(p) - len, ", model %s.", r->subj_model[s]);
     }
-    len = strlen(p);
     if (r->strength) {
       // Muscles grouped by strength factor.
       int done[64] = {0}, any = 0;
@@ -1058,6 +1057,7 @@ static void heatMaps(Rep* R, int s) {
   int ng = per_group ? R->ngroup : 1;
   double xl[kMaxHeatAxis + 2], yl[kMaxHeatAxis + 2], wx, wy = 0;
   int nx = levels(R, s, kx, xl, &wx), ny = ky >= 0 ? levels(R, s, ky, yl, &wy) : 1;
+  if (nx < 2 || ny < 1) return;  // each axis was chosen above for having two levels or more
   if (ky < 0) yl[0] = 0;
   double* v = malloc(sizeof(double) * (size_t)nx * (size_t)ny);
   char(*xt)[40] = malloc(sizeof(*xt) * (size_t)nx);

@@ -6,6 +6,7 @@
 // store them, plus each shard's HDF5 metadata. Memory: what the process holds now (the study,
 // its models, reach envelopes and mesh) plus the shard buffers the runner allows
 // (threads + 2, docs/hdf5.md) and the compressed copy of each. Nothing here is O(cases).
+#include <limits.h>
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -38,12 +39,18 @@ int asws_autoShardCases(const aswsStudy* s, size_t rec_bytes) {
 // Resident memory of this process now [bytes].
 static double residentBytes(void) {
   FILE* f = fopen("/proc/self/statm", "r");
-  long pages = 0, res = 0;
+  char line[256] = "";
   if (f) {
-    if (fscanf(f, "%ld %ld", &pages, &res) != 2) res = 0;
+    if (!fgets(line, sizeof(line), f)) line[0] = '\0';
     fclose(f);
   }
-  return (double)res * (double)sysconf(_SC_PAGESIZE);
+  // The second field: the resident size in pages (after the mapped size).
+  char *end = line, *end2 = line;
+  (void)strtoll(line, &end, 10);
+  const long long res = strtoll(end, &end2, 10);
+  return end != line && end2 != end && res > 0 && res < LLONG_MAX
+             ? (double)res * (double)sysconf(_SC_PAGESIZE)
+             : 0;
 }
 
 // Mean frames per case: over the levels of a swept duration (each level as often as another in

@@ -363,7 +363,8 @@ int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
     cap += (size_t)nc * compressBound((uLong)raw);
     if (raw > maxraw) maxraw = raw;
   }
-  if (nchunk == 0) return 0;
+  // A chunked dataset holds more than kCompactBytes (isCompact), so maxraw > 0 when nchunk > 0.
+  if (nchunk == 0 || maxraw == 0) return 0;
   pk->buf = malloc(cap);
   pk->chunk = malloc(sizeof(aswsPackedChunk) * (size_t)nchunk);
   unsigned char* raw = malloc(2 * maxraw);
@@ -657,7 +658,8 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
              "'%s' holds shard %lld, cases %lld..+%lld; expected shard %lld, cases %lld..+%lld",
              path, (long long)ix, (long long)f0, (long long)n, (long long)index,
              (long long)first, (long long)count);
-  } else if (canon && (sha[0] ? strcmp(sha, canon) != 0 : !text_sha || strcmp(tsha, text_sha))) {
+  } else if (canon &&
+             (sha[0] ? strcmp(sha, canon) != 0 : !text_sha || strcmp(tsha, text_sha) != 0)) {
     snprintf(msg, cap, "'%s' belongs to another study (study sha256 %.12s...)", path,
              sha[0] ? sha : tsha);
   } else {
@@ -698,14 +700,16 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
       rc = -1;
     }
     for (int64_t c = 0; crc && c < count; c++) crc[c] = crc32(0L, Z_NULL, 0);
-    uint32_t* want = level >= ASWS_CHECK_CRC && rc == 0 ? malloc(4 * (size_t)count) : NULL;
+    // Filled from the CRC-32 column, which every column set has (asws_columnsIndex); zeroed so
+    // that no path compares unread memory.
+    uint32_t* want = level >= ASWS_CHECK_CRC && rc == 0 ? calloc((size_t)count, 4) : NULL;
     if (level >= ASWS_CHECK_CRC && rc == 0 && !want) rc = -1;
     // Status first (the CRC is checked for the cases that have one).
     if (rc == 0) rc = asws_h5ReadColumn(f, &cols->c[cols->istatus], count, st, path, msg, cap);
     for (int64_t c = 0; rc == 0 && c < count; c++) {
       if (st[c] >= ASWS_NCASE_STATUS) {
         snprintf(msg, cap, "'%s': case %lld has status %d (not a case status)", path,
-                 (long long)(first + c), st[c]);
+                 (long long)first + c, st[c]);
         rc = -1;
       } else {
         info->status[st[c]]++;
@@ -1121,7 +1125,7 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
       } else {
         hsize_t sdims[kMaxRank], start[kMaxRank] = {0};
         shapeOf(s, o, (hsize_t)cnt, sdims);
-        start[0] = (hsize_t)(sh * K);
+        start[0] = (hsize_t)sh * (hsize_t)K;
         hid_t ms = H5Screate_simple(rank, sdims, NULL);
         H5Sselect_hyperslab(sp, H5S_SELECT_SET, start, NULL, sdims, NULL);
         if (H5Dwrite(d, memType(o->type), ms, sp, H5P_DEFAULT, buf) < 0) {

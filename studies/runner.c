@@ -669,7 +669,10 @@ static int dirEmpty(const char* dir) {
   struct dirent* e;
   int empty = 1;
   while ((e = readdir(d)) != NULL) {
-    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") && strcmp(e->d_name, ".lock")) empty = 0;
+    if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0 &&
+        strcmp(e->d_name, ".lock") != 0) {
+      empty = 0;
+    }
   }
   closedir(d);
   return empty;
@@ -700,11 +703,12 @@ static int keepPartial(Run* r, const aswsShardState* st, aswsRunReport* rep) {
   const int icrc = asws_outputIndex(r->s, "/cases/crc32");
   unsigned char* recs = malloc((size_t)st->count * B);
   Partial* np = realloc(r->partial, sizeof(Partial) * (size_t)(r->npartial + 1));
+  // A realloc that succeeded has freed the old block: keep the new one even when recs failed.
+  if (np) r->partial = np;
   if (!recs || !np) {
     free(recs);
     return fail(rep, 4, "out of memory");
   }
-  r->partial = np;
   Partial* p = &r->partial[r->npartial++];
   p->shard = st->index;
   p->done = calloc((size_t)st->count, 1);
@@ -780,6 +784,7 @@ static int scanShards(Run* r, aswsRunReport* rep) {
   if (asws_checkRun(r->dir, -1, &rc, msg, sizeof(msg)) != 0) return fail(rep, 2, "%s", msg);
   const int64_t nlim = r->N > 0 ? (r->N + r->K - 1) / r->K : 0;
   r->pend = malloc(sizeof(int64_t) * (size_t)(nlim > 0 ? nlim : 1));
+  r->npend = 0;  // r->pend[0, npend) are the entries written below
   if (!r->pend) {
     asws_freeRunCheck(&rc);
     return fail(rep, 4, "out of memory");
@@ -853,8 +858,7 @@ static int buildIndex(Run* r, const char* state, const char* session, char* msg,
     size_t n = sessions ? strlen(sessions) : 0, len = strlen(session);
     char* all = realloc(sessions, n + len + 2);
     if (all) {
-      memcpy(all + n, session, len);
-      memcpy(all + n + len, "\n", 2);
+      snprintf(all + n, len + 2, "%s\n", session);
       sessions = all;
     }
   }
@@ -1227,9 +1231,10 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep) {
   r.t0 = now_s();
   asws_rateAdd(&r.rate, r.t0, 0);
   r.last_status = r.last_print = r.t0;
+  const char* term = getenv("TERM");
   r.bar = o->progress == ASWS_PROGRESS_BAR ||
-          (o->progress == ASWS_PROGRESS_AUTO && isatty(STDERR_FILENO) && getenv("TERM") &&
-           strcmp(getenv("TERM"), "dumb") != 0);
+          (o->progress == ASWS_PROGRESS_AUTO && isatty(STDERR_FILENO) && term &&
+           strcmp(term, "dumb") != 0);
   pthread_mutex_init(&r.mu, NULL);
   pthread_cond_init(&r.cv_writer, NULL);
   pthread_cond_init(&r.cv_space, NULL);

@@ -2,6 +2,7 @@
 #include "screen.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -28,12 +29,17 @@ void asws_screenDefaults(aswsScreenOpt* o) {
 // The address space this process has mapped [bytes] (0 if unknown).
 static double addressSpace(void) {
   FILE* f = fopen("/proc/self/statm", "r");
-  long pages = 0;
+  char line[256] = "";
   if (f) {
-    if (fscanf(f, "%ld", &pages) != 1) pages = 0;
+    if (!fgets(line, sizeof(line), f)) line[0] = '\0';
     fclose(f);
   }
-  return (double)pages * (double)sysconf(_SC_PAGESIZE);
+  // The first field: the mapped size in pages.
+  char* end = line;
+  const long long pages = strtoll(line, &end, 10);
+  return end != line && pages > 0 && pages < LLONG_MAX
+             ? (double)pages * (double)sysconf(_SC_PAGESIZE)
+             : 0;
 }
 
 int asws_screen(const char* path, aswsScreenFn fn, const void* arg, const aswsScreenOpt* o,

@@ -285,10 +285,8 @@ int asws_publish(const char* dir, aswsPub* p, char* msg, size_t cap) {
     if (!line) {
       rc = -1;
     } else {
-      int off = last != '\n';
-      if (off) line[0] = '\n';
-      memcpy(line + off, txt, n);
-      line[off + n] = '\n';
+      const int off = last != '\n';
+      snprintf(line, n + 3, "%s%s\n", off ? "\n" : "", txt);
       size_t len = (size_t)off + n + 1;
       rc = write(fd, line, len) == (ssize_t)len && fsync(fd) == 0 ? 0 : -1;
       free(line);
