@@ -15,6 +15,7 @@
 #include <hdf5.h>
 #include <hdf5_hl.h>
 #include <libfyaml.h>
+#include <limits.h>
 #include <math.h>
 #include <nlopt.h>
 #include <stdio.h>
@@ -88,20 +89,33 @@ static void captureEnd(H5Capture* c) {
   H5Eclear2(H5E_DEFAULT);
 }
 
+// The last occurrence of pat in s (NULL: none).
+static const char* lastStr(const char* s, const char* pat) {
+  const char* last = NULL;
+  for (const char* p = strstr(s, pat); p; p = strstr(p + 1, pat))
+    last = p;
+  return last;
+}
+
 // "file write failed: time = ..., errno = 27, error message = 'File too large', ..." ->
-// "file write failed: File too large (errno 27)"; other descriptions on one line.
+// "file write failed: File too large (errno 27)"; other descriptions on one line. The system
+// error is the last "errno = N, error message = '...'": the file name, which HDF5 gives before
+// it, may hold any text, that one too.
 static void oneLine(char* out, size_t cap, const char* desc) {
-  const char* em = strstr(desc, "error message = '");
-  const char* en = strstr(desc, "errno = ");
+  static const char kErrno[] = "errno = ", kMessage[] = ", error message = '";
+  const char* en = lastStr(desc, kErrno);
   const char* colon = strchr(desc, ':');
-  if (em && en) {
-    em += strlen("error message = '");
+  char* nend = NULL;
+  const long eno = en ? strtol(en + strlen(kErrno), &nend, 10) : -1;
+  if (en && nend != en + strlen(kErrno) && eno >= 0 && eno <= INT_MAX &&
+      strncmp(nend, kMessage, strlen(kMessage)) == 0) {
+    const char* em = nend + strlen(kMessage);
     const char* q = strchr(em, '\'');
     const char* end = colon && colon < en ? colon : en;
     while (end > desc && (end[-1] == ' ' || end[-1] == ',')) end--;
     int what = (int)(end - desc);
-    snprintf(out, cap, "%.*s%s%.*s (errno %d)", what, desc, what ? ": " : "",
-             q ? (int)(q - em) : 200, em, atoi(en + strlen("errno = ")));
+    snprintf(out, cap, "%.*s%s%.*s (errno %ld)", what, desc, what ? ": " : "",
+             q ? (int)(q - em) : 200, em, eno);
   } else {
     snprintf(out, cap, "%s", desc);
   }

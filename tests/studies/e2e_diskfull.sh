@@ -88,7 +88,15 @@ else
   check 1 "no size limit between the first ($first bytes) and the final results.h5 ($final bytes)"
 fi
 
-# 3. The status files: run_status.json.tmp or sessions.jsonl made unwritable while the run goes
+# 3. The system error of a failed write is HDF5's own, not text of the same shape in the run
+#    directory's name (which HDF5 quotes before it): named, with its number, errno 27.
+planted="o errno = 99999999999, error message = 'planted'"
+limited 20 "$planted" --shard-cases 24
+[ "$rc" = 2 ] && grep -q "file write failed: File too large (errno 27)$" "$planted.err" &&
+  ! grep -q "planted'\|9999\|1215752191" <<<"${err##*failed: }"
+check $? "a run directory named like a system error: exit 2, HDF5's errno in the message: $err"
+
+# 4. The status files: run_status.json.tmp or sessions.jsonl made unwritable while the run goes
 #    (a file size limit cannot strike them alone: results.h5, which holds every session line,
 #    is always larger).
 cp "$ROOT/tests/studies/signals.yaml" slow.yaml
