@@ -15,6 +15,7 @@
 #include <hdf5.h>
 #include <hdf5_hl.h>
 #include <libfyaml.h>
+#include <limits.h>
 #include <math.h>
 #include <nlopt.h>
 #include <stdio.h>
@@ -88,20 +89,33 @@ static void captureEnd(H5Capture* c) {
   H5Eclear2(H5E_DEFAULT);
 }
 
+// The last occurrence of pat in s (NULL: none).
+static const char* lastStr(const char* s, const char* pat) {
+  const char* last = NULL;
+  for (const char* p = strstr(s, pat); p; p = strstr(p + 1, pat))
+    last = p;
+  return last;
+}
+
 // "file write failed: time = ..., errno = 27, error message = 'File too large', ..." ->
-// "file write failed: File too large (errno 27)"; other descriptions on one line.
+// "file write failed: File too large (errno 27)"; other descriptions on one line. The system
+// error is the last "errno = N, error message = '...'": the file name, which HDF5 gives before
+// it, may hold any text, that one too.
 static void oneLine(char* out, size_t cap, const char* desc) {
-  const char* em = strstr(desc, "error message = '");
-  const char* en = strstr(desc, "errno = ");
+  static const char kErrno[] = "errno = ", kMessage[] = ", error message = '";
+  const char* en = lastStr(desc, kErrno);
   const char* colon = strchr(desc, ':');
-  if (em && en) {
-    em += strlen("error message = '");
+  char* nend = NULL;
+  const long eno = en ? strtol(en + strlen(kErrno), &nend, 10) : -1;
+  if (en && nend != en + strlen(kErrno) && eno >= 0 && eno <= INT_MAX &&
+      strncmp(nend, kMessage, strlen(kMessage)) == 0) {
+    const char* em = nend + strlen(kMessage);
     const char* q = strchr(em, '\'');
     const char* end = colon && colon < en ? colon : en;
     while (end > desc && (end[-1] == ' ' || end[-1] == ',')) end--;
     int what = (int)(end - desc);
-    snprintf(out, cap, "%.*s%s%.*s (errno %d)", what, desc, what ? ": " : "",
-             q ? (int)(q - em) : 200, em, atoi(en + strlen("errno = ")));
+    snprintf(out, cap, "%.*s%s%.*s (errno %ld)", what, desc, what ? ": " : "",
+             q ? (int)(q - em) : 200, em, eno);
   } else {
     snprintf(out, cap, "%s", desc);
   }
@@ -371,7 +385,8 @@ int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
     cap += (size_t)nc * compressBound((uLong)raw);
     if (raw > maxraw) maxraw = raw;
   }
-  if (nchunk == 0) return 0;
+  // A chunked dataset holds more than kCompactBytes (isCompact), so maxraw > 0 when nchunk > 0.
+  if (nchunk == 0 || maxraw == 0) return 0;
   pk->buf = malloc(cap);
   pk->chunk = malloc(sizeof(aswsPackedChunk) * (size_t)nchunk);
   unsigned char* raw = malloc(2 * maxraw);
@@ -663,7 +678,8 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
              "'%s' holds shard %lld, cases %lld..+%lld; expected shard %lld, cases %lld..+%lld",
              path, (long long)ix, (long long)f0, (long long)n, (long long)index,
              (long long)first, (long long)count);
-  } else if (canon && (sha[0] ? strcmp(sha, canon) != 0 : !text_sha || strcmp(tsha, text_sha))) {
+  } else if (canon &&
+             (sha[0] ? strcmp(sha, canon) != 0 : !text_sha || strcmp(tsha, text_sha) != 0)) {
     snprintf(msg, cap, "'%s' belongs to another study (study sha256 %.12s...)", path,
              sha[0] ? sha : tsha);
   } else {
@@ -704,14 +720,16 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
       rc = -1;
     }
     for (int64_t c = 0; crc && c < count; c++) crc[c] = crc32(0L, Z_NULL, 0);
-    uint32_t* want = level >= ASWS_CHECK_CRC && rc == 0 ? malloc(4 * (size_t)count) : NULL;
+    // Filled from the CRC-32 column, which every column set has (asws_columnsIndex); zeroed so
+    // that no path compares unread memory.
+    uint32_t* want = level >= ASWS_CHECK_CRC && rc == 0 ? calloc((size_t)count, 4) : NULL;
     if (level >= ASWS_CHECK_CRC && rc == 0 && !want) rc = -1;
     // Status first (the CRC is checked for the cases that have one).
     if (rc == 0) rc = asws_h5ReadColumn(f, &cols->c[cols->istatus], count, st, path, msg, cap);
     for (int64_t c = 0; rc == 0 && c < count; c++) {
       if (st[c] >= ASWS_NCASE_STATUS) {
         snprintf(msg, cap, "'%s': case %lld has status %d (not a case status)", path,
-                 (long long)(first + c), st[c]);
+                 (long long)first + c, st[c]);
         rc = -1;
       } else {
         info->status[st[c]]++;
@@ -1127,7 +1145,7 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
       } else {
         hsize_t sdims[kMaxRank], start[kMaxRank] = {0};
         shapeOf(s, o, (hsize_t)cnt, sdims);
-        start[0] = (hsize_t)(sh * K);
+        start[0] = (hsize_t)sh * (hsize_t)K;
         hid_t ms = H5Screate_simple(rank, sdims, NULL);
         H5Sselect_hyperslab(sp, H5S_SELECT_SET, start, NULL, sdims, NULL);
         if (H5Dwrite(d, memType(o->type), ms, sp, H5P_DEFAULT, buf) < 0) {
