@@ -357,8 +357,7 @@ static const char* gradeOf(const aswrResults* r, int64_t c, int pass, char* why,
     n += (size_t)snprintf(why + n, cap - n, "%sjoint ranges exceeded", n ? "; " : "");
   }
   if (n < cap && r->margin_low && !(r->margin_low[c] >= 0)) {
-    n += (size_t)snprintf(why + n, cap - n, "%sfails for a weaker person of the profile",
-                          n ? "; " : "");
+    snprintf(why + n, cap - n, "%sfails for a weaker person of the profile", n ? "; " : "");
   }
   return why[0] ? "AMBER" : "GREEN";
 }

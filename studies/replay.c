@@ -54,7 +54,7 @@ aswStatus asws_replayOpen(aswsReplay* r, const char* dir, int64_t idx, const cha
                         "'%s/study.yaml' does not describe the run's %lld cases", dir,
                         (long long)n);
   }
-  unsigned char* recs = malloc(r->stored.bytes * (size_t)count);
+  unsigned char* recs = malloc(r->stored.bytes * (size_t)(count > 0 ? count : 1));
   int rd = recs ? asws_h5ReadShard(&r->s, &r->stored, r->shard, sh, sh * K, count, recs, msg,
                                    sizeof(msg))
                 : -1;

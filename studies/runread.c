@@ -265,7 +265,7 @@ static void lastFinished(const char* out_dir, char* out, size_t cap) {
     if (nl) *nl = '\0';
     cJSON* j = cJSON_Parse(line);
     const cJSON* v = j ? cJSON_GetObjectItemCaseSensitive(j, "finished_utc") : NULL;
-    if (cJSON_IsString(v) && v->valuestring[0]) snprintf(out, cap, "%.31s", v->valuestring);
+    if (v && cJSON_IsString(v) && v->valuestring && v->valuestring[0]) snprintf(out, cap, "%.31s", v->valuestring);
     cJSON_Delete(j);
     line = nl ? nl + 1 : NULL;
   }

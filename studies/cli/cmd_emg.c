@@ -445,7 +445,7 @@ int cmd_emg(int argc, char** argv) {
   CasePred cp;
   memset(&k, 0, sizeof(k));
   memset(&cp, 0, sizeof(cp));
-  EmgArgs* a = malloc(sizeof(*a));
+  EmgArgs* a = calloc(1, sizeof(*a));  // zeroed: `done` reads a->run
   aswsEmgRec* rec = calloc(ASWS_EMG_MAXTRIAL + ASWS_EMG_MAXMVC, sizeof(*rec));
   aswsEmgCase* cs = calloc(1, sizeof(*cs));
   int rc = CLI_EXIT_INTERNAL, nread = 0;
