@@ -240,6 +240,9 @@ static const char kCss[] =
     "td.fail{background:#fbe3e3;color:#9b1111;font-weight:bold}"
     "td.na{background:#eeeeee;color:#444;font-weight:bold}.tablewrap{overflow-x:auto}"
     "td.green{background:#e3f4e3;color:#0a5d0a}td.amber{background:#fdf0d5;color:#7a4b00}"
+    ".signature{max-width:760px;break-inside:avoid;page-break-inside:avoid}"
+    ".signature p{display:flex;margin:18px 0 0}.signature b{width:9em}"
+    ".signature .line{flex:1;border-bottom:1px solid #333}"
     "@media print{.tablewrap{overflow:visible}table,.tablewrap{break-inside:avoid;"
     "page-break-inside:avoid}}"
     "figure{margin:8px 0 16px;break-inside:avoid;page-break-inside:avoid}"
@@ -1414,6 +1417,58 @@ static const char kLimits[] =
     "between layouts under these assumptions, to be confirmed with the person in the car; they "
     "do not replace a driving assessment.";
 
+// The assessment (armsweep assess): who is assessed in which car, by whom and when, and what
+// the report is and is not.
+static void writeAssessment(Rep* R) {
+  const aswrResults* r = R->r;
+  htmlf(R, "<section id=\"assessment-section\">");
+  aswr_docHeading(R->d, 2, "assessment", "Assessment");
+  aswrTable t;
+  aswr_tableInit(&t, "assessment", "The assessment", 2);
+  t.rowhead = 1;
+  head(&t, 0, "field", NULL);
+  head(&t, 1, "value", NULL);
+  const char* const keys[] = {"person assessed", "vehicle", "assessor", "date", "notes"};
+  const char* const vals[] = {r->assess_person, r->assess_vehicle, r->assess_assessor,
+                              r->assess_date, r->assess_notes};
+  for (int i = 0; i < 5; i++) {
+    aswrCell* row = aswr_tableRow(&t);
+    if (!row) break;
+    aswr_cellText(&row[0], "%s", keys[i]);
+    aswr_cellText(&row[1], "%s", vals[i][0] ? vals[i] : "(not given)");
+  }
+  aswr_docTable(R->d, &t);
+  aswr_tableFree(&t);
+  aswr_docPara(R->d,
+               "This report is the simulation of the person's arm steering this car's layout with "
+               "the model and profile named below (armsweep assess). It supports the assessor's "
+               "judgement; it does not replace a drive with the person in the car. The verdict "
+               "and the grade are explained in the summary; the model's limits are at the end.",
+               1);
+  htmlf(R, "</section>\n");
+}
+
+// Lines for the assessor's name, signature and date (HTML: ruled boxes that print).
+static void writeSignature(Rep* R) {
+  htmlf(R, "<section id=\"signature-section\">");
+  aswr_docHeading(R->d, 2, "signature", "Signature");
+  aswr_docPara(R->d,
+               "I have read this report and judged the person's steering of this vehicle with it.",
+               1);
+  if (R->d->format == ASWR_FMT_HTML) {
+    htmlf(R,
+          "<div class=\"signature\">"
+          "<p><b>Assessor</b><span class=\"line\"></span></p>"
+          "<p><b>Signature</b><span class=\"line\"></span></p>"
+          "<p><b>Date</b><span class=\"line\"></span></p>"
+          "<p><b>Decision</b><span class=\"line\"></span></p></div>\n");
+  } else {
+    aswr_docPara(R->d, "Assessor: ______________________  Signature: ______________________", 1);
+    aswr_docPara(R->d, "Date: __________  Decision: ______________________________________", 1);
+  }
+  htmlf(R, "</section>\n");
+}
+
 static void writeTail(Rep* R) {
   const aswrResults* r = R->r;
   htmlf(R, "<section id=\"model-section\">");
@@ -1480,12 +1535,14 @@ int aswr_buildReport(aswrDoc* d, const aswrResults* r, const aswrReportOpt* o) {
       aswr_bufPuts(&d->out, "\n");
     }
     writeHead(&R);
+    if (o->assess) writeAssessment(&R);
     writeSummary(&R);
     writeStudy(&R);
     writeSubjects(&R);
     for (int s = 0; s < r->nsub; s++) {
       if (wanted(&R, s)) writeSubject(&R, s);
     }
+    if (o->assess) writeSignature(&R);
     writeTail(&R);
     rc = R.oom || d->out.oom ? -1 : 0;
   }

@@ -16,6 +16,8 @@ typedef struct aswrReportOpt_ {
   int top;                // best layouts shown per subject (tables; plots show up to 3)
   aswrKey key;            // ranking key for "best"
   const char* generator;  // version string of the program writing the report ("" if unknown)
+  int assess;             // the assessment of one layout (armsweep assess): the assessment's
+                          // fields first, a signature block last (docs/reports.md)
 } aswrReportOpt;
 
 void aswr_defaultReportOpt(aswrReportOpt* o);

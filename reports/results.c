@@ -659,6 +659,11 @@ static int openFile(aswrResults* r, const char* path, char* msg, size_t cap) {
   asws_h5ReadAttrStr(f, "started_utc", r->started_utc, sizeof(r->started_utc));
   asws_h5ReadAttrStr(f, "finished_utc", r->finished_utc, sizeof(r->finished_utc));
   asws_h5ReadAttrStr(f, "packed_utc", r->packed_utc, sizeof(r->packed_utc));
+  asws_h5ReadAttrStr(f, "assessment_person", r->assess_person, sizeof(r->assess_person));
+  asws_h5ReadAttrStr(f, "assessment_vehicle", r->assess_vehicle, sizeof(r->assess_vehicle));
+  asws_h5ReadAttrStr(f, "assessment_assessor", r->assess_assessor, sizeof(r->assess_assessor));
+  asws_h5ReadAttrStr(f, "assessment_date", r->assess_date, sizeof(r->assess_date));
+  asws_h5ReadAttrStr(f, "assessment_notes", r->assess_notes, sizeof(r->assess_notes));
   asws_h5ReadAttrStr(f, "envelope", r->envelope_name, sizeof(r->envelope_name));
   asws_h5ReadAttrStr(f, "command_line", r->command_line, sizeof(r->command_line));
   asws_h5ReadAttrStr(f, "hdf5_version", r->hdf5_version, sizeof(r->hdf5_version));

@@ -50,6 +50,9 @@ typedef struct aswrResults_ {
   char study_name[128], study_sha256[80], state[160], model_note[512];
   char armsweep_version[32], git_rev[32], started_utc[32], finished_utc[32], envelope_name[16];
   char packed_utc[32];  // a packed copy: when it was made ("" for a run's own results.h5)
+  // The study's assessment section (armsweep assess; "" when absent).
+  char assess_person[128], assess_vehicle[256], assess_assessor[128], assess_date[16];
+  char assess_notes[1024];
   char command_line[1024], hdf5_version[32];
   int64_t n_done, n_failed;
   char* spec_yaml;  // the study verbatim (owned; "" when absent)

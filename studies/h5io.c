@@ -881,6 +881,14 @@ static int writeProvenance(hid_t f, const aswsStudy* s, const aswsProv* p) {
   bad |= asws_h5AttrStr(f, "study_canonical_sha256", s->canon_sha256);
   bad |= asws_h5AttrStr(f, "inputs_sha256", s->inputs_sha256);
   bad |= asws_h5AttrStr(f, "model_note", s->model_note);
+  if (s->assessment.given) {
+    // The layout file's assessment section (armsweep assess): printed on its report.
+    bad |= asws_h5AttrStr(f, "assessment_person", s->assessment.person);
+    bad |= asws_h5AttrStr(f, "assessment_vehicle", s->assessment.vehicle);
+    bad |= asws_h5AttrStr(f, "assessment_assessor", s->assessment.assessor);
+    bad |= asws_h5AttrStr(f, "assessment_date", s->assessment.date);
+    bad |= asws_h5AttrStr(f, "assessment_notes", s->assessment.notes);
+  }
   bad |= asws_h5AttrStr(f, "command_line", p->command_line);
   bad |= asws_h5AttrI64(f, "threads", p->threads);
   bad |= asws_h5AttrI64(f, "seed", (int64_t)s->seed);

@@ -233,6 +233,14 @@ static const ysKey kRunLimitKeys[] = {
     {.name = "disk_GB", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX, .min = 0, .max = 1e9},
     {0}};
 
+static const ysKey kAssessmentKeys[] = {
+    {.name = "person", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 1, .max = 127},
+    {.name = "vehicle", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 1, .max = 255},
+    {.name = "assessor", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 1, .max = 127},
+    {.name = "date", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 10, .max = 10},
+    {.name = "notes", .type = YS_STRING, .flags = YS_MAX, .max = 1023},
+    {0}};
+
 static const ysKey kRootKeys[] = {
     {.name = "study", .type = YS_STRING, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1,
      .max = 63},
@@ -248,6 +256,7 @@ static const ysKey kRootKeys[] = {
     {.name = "store", .type = YS_MAP, .keys = kStoreKeys},
     {.name = "geometry", .type = YS_MAP, .keys = kGeometryKeys},
     {.name = "run_limits", .type = YS_MAP, .keys = kRunLimitKeys},
+    {.name = "assessment", .type = YS_MAP, .keys = kAssessmentKeys},
     {0}};
 static const ysKey kRootSchema = {.name = "study", .type = YS_MAP, .keys = kRootKeys};
 
@@ -1311,6 +1320,38 @@ static void readGeometry(Loader* L, struct fy_node* root) {
   }
 }
 
+// A calendar date "YYYY-MM-DD" (1900..2199, the month's days, leap years).
+static bool validDate(const char* d) {
+  int y, m, dd;
+  char tail;
+  if (strlen(d) != 10 || d[4] != '-' || d[7] != '-' ||
+      sscanf(d, "%4d-%2d-%2d%c", &y, &m, &dd, &tail) != 3) {
+    return false;
+  }
+  static const int kDays[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  if (y < 1900 || y > 2199 || m < 1 || m > 12 || dd < 1 || dd > kDays[m - 1]) return false;
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  return !(m == 2 && dd == 29 && !leap);
+}
+
+// The assessment section (already checked against kAssessmentKeys).
+static void readAssessment(Loader* L, struct fy_node* root) {
+  aswsAssessment* a = &L->s->assessment;
+  memset(a, 0, sizeof(*a));
+  struct fy_node* n = ys_get(root, "assessment");
+  if (!n) return;
+  a->given = 1;
+  ys_string(a->person, sizeof(a->person), n, "person");
+  ys_string(a->vehicle, sizeof(a->vehicle), n, "vehicle");
+  ys_string(a->assessor, sizeof(a->assessor), n, "assessor");
+  ys_string(a->notes, sizeof(a->notes), n, "notes");
+  if (ys_string(a->date, sizeof(a->date), n, "date") > 0 && !validDate(a->date)) {
+    ys_report(L->c, ASW_ERR_PARSE, ys_get(n, "date"),
+              "'/assessment/date': '%s' is not a date: write it as YYYY-MM-DD (e.g. 2026-12-18)",
+              a->date);
+  }
+}
+
 // The canonical hash (aswsStudy.canon_sha256): every top-level pair but run_limits, emitted
 // as one-line JSON (libfyaml drops comments; quoting and layout become one form), one per line.
 // Values stay as written (2.50 is not 2.5): only what cannot change a case is left out.
@@ -1363,6 +1404,8 @@ static aswStatus loadParsed(ysCtx* c, aswsStudy* s, const char* models_dir) {
   for (int i = 0; i < s->nsubjects; i++) {
     if (s->subjects[i].strength_sd > 0) s->capacity_low = 1;
   }
+  readAssessment(&L, root);
+  if (ys_errorCount(c) > 0) return c->code;
   struct fy_node* lim = ys_get(root, "run_limits");
   s->limit_time_h = ys_number(lim, "time_h", 0);
   s->limit_disk_gb = ys_number(lim, "disk_GB", 0);

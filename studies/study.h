@@ -118,9 +118,17 @@ typedef struct aswsSubject_ {
   struct aswgEnvelope_* reach;
 } aswsSubject;
 
+// The `assessment:` section of a layout file (armsweep assess, docs/study-format.md): who is
+// assessed in which car, by whom and when; printed on the assessment report.
+typedef struct aswsAssessment_ {
+  int given;  // the section is present
+  char person[128], vehicle[256], assessor[128], date[16], notes[1024];
+} aswsAssessment;
+
 typedef struct aswsStudy_ {
   char name[64];
   char description[256];
+  aswsAssessment assessment;
   char path[1024];  // study file as given
   char dir[1024];   // directory that relative paths in the file resolve against
   char* text;       // the file verbatim (owned), len bytes, NUL-terminated

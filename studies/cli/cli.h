@@ -47,6 +47,8 @@ extern const char cmd_pack_usage[];
 int cmd_rank(int argc, char** argv);  // studies/cli/cmd_report.c
 extern const char cmd_rank_usage[];
 int cmd_report(int argc, char** argv);
+int cmd_assess(int argc, char** argv);  // studies/cli/cmd_assess.c
+extern const char cmd_assess_usage[];
 extern const char cmd_report_usage[];
 int cmd_strength(int argc, char** argv);  // studies/cli/cmd_strength.c
 extern const char cmd_strength_usage[];

@@ -352,6 +352,8 @@ int cmd_report(int argc, char** argv) {
       opt.output = argv[++i];
     } else if (strcmp(o, "--partial") == 0) {
       partial = 1;
+    } else if (strcmp(o, "--assess") == 0) {
+      opt.assess = 1;  // the form of armsweep assess (cmd_assess.c)
     } else if (strcmp(o, "--format") == 0 && has) {
       const char* f = argv[++i];
       if (strcmp(f, "html") == 0) {

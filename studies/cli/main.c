@@ -40,6 +40,8 @@ static const CliCommand commands[] = {
     {"rank", "rank the cockpit layouts of a run for each subject", cmd_rank_usage, cmd_rank},
     {"report", "write the assessor report of a run (HTML, or tables as md/csv)", cmd_report_usage,
      cmd_report},
+    {"assess", "the verdict for one layout and subject, with a signature block", cmd_assess_usage,
+     cmd_assess},
     {"strength", "maximal isometric joint torque over a joint-angle sweep", cmd_strength_usage,
      cmd_strength},
     {"calibrate", "fit a model's muscle strengths to measured joint torques", cmd_calibrate_usage,

@@ -81,10 +81,33 @@ class Results:
                 and not self.demand[c] > 1 and not self.margin[c] < 0)
 
 
+def check_assessment(res, root):
+    """The assessment table (armsweep assess) shows the results file's assessment fields; its
+    cells are text from the study (a date has digits), so they are checked here, not as
+    numbers. Returns the ids of its cells."""
+    keys = {"person assessed": "assessment_person", "vehicle": "assessment_vehicle",
+            "assessor": "assessment_assessor", "date": "assessment_date",
+            "notes": "assessment_notes"}
+    cells = set()
+    for table in root.iter():
+        if local(table.tag) != "table" or table.get("id") != "t-assessment":
+            continue
+        rows = [[c for c in tr if local(c.tag) in ("td", "th")]
+                for tr in table.iter() if local(tr.tag) == "tr"][1:]
+        assert len(rows) == len(keys), len(rows)
+        for k, v in rows:
+            a = res.f.attrs.get(keys[text_of(k)], b"")
+            a = a.decode() if isinstance(a, bytes) else str(a)
+            assert text_of(v) == (a or "(not given)"), (text_of(k), text_of(v), a)
+            cells.add(id(v))
+    return cells
+
+
 def check_numbers(res, root):
     checked = 0
+    skip = check_assessment(res, root)
     for td in root.iter():
-        if local(td.tag) != "td":
+        if local(td.tag) != "td" or id(td) in skip:
             continue
         srcs = [e for e in td.iter() if e.get("data-src")]
         rest = text_of(td)

@@ -1,0 +1,3 @@
+study: bad-date
+assessment:
+  date: 2026-13-01
