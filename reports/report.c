@@ -371,8 +371,9 @@ static void writeSummary(Rep* R) {
           // the mean and keeps a non-negative margin with the reduced forces.
           const int pass_low = pass && isfinite(ml) && ml >= 0;
           if (pass || isfinite(ml)) {
-            aswr_cellText(&row[j], "%s%s", pass_low ? "PASS" : "FAIL",
-                          pass && !pass_low ? " (capacity below the torque)" : "");
+            aswr_cellText(&row[j], "%s%s%s", pass_low ? "PASS" : "FAIL",
+                          pass && !pass_low ? " (capacity below the torque)" : "",
+                          r->partial[0] ? " (partial reading)" : "");
             snprintf(row[j].cls, sizeof(row[j].cls), "%s", pass_low ? "pass" : "fail");
           }
           j++;
