@@ -8,7 +8,7 @@
 //
 // The sampled coordinates, in this order (docs/model.md §4-5):
 //   0 alpha1  shoulder flexion       } the humerus orientation R_h = Q R0,
-//   1 alpha2  shoulder ext. rotation } Q = R_y(-alpha1) R_x(alpha3) R_z(-alpha2)
+//   1 alpha2  shoulder int. rotation } Q = R_y(-alpha1) R_x(alpha3) R_z(alpha2)
 //   2 alpha3  shoulder adduction     }
 //   3 alpha4  elbow (aswPose.elbow), negative = flexion
 //   4 pronation (aswPose.pronation), over the range of alpha7

@@ -65,7 +65,7 @@ static const char* const kJointPlain[ASWR_NJOINT] = {"shoulder (O)",
 
 static const char* const kAnglePlain[ASWR_NANGLE] = {
     "shoulder flexion (\xce\xb1\xe2\x82\x81)",
-    "shoulder external rotation (\xce\xb1\xe2\x82\x82)",
+    "shoulder internal rotation (\xce\xb1\xe2\x82\x82)",
     "shoulder adduction (\xce\xb1\xe2\x82\x83)",
     "elbow (\xce\xb1\xe2\x82\x84, negative = flexion)",
     "forearm at the radial head (\xce\xb1\xe2\x82\x85)",

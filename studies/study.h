@@ -211,7 +211,7 @@ void asws_freeStudy(aswsStudy* s);
 
 // The default strength of spared muscles of subjects given by their spinal cord lesion
 // (docs/profiles.md, "Spared muscles"): calibrated to Mitarai (1992), docs/validation.md §5.
-#define ASWS_SCI_SPARED 0.183
+#define ASWS_SCI_SPARED 0.175
 extern const double asws_sciSpared;
 
 // Load one subject profile (docs/profiles.md): `arg` is a shipped profile name (found in

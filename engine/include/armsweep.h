@@ -380,7 +380,8 @@ void asw_bodiesFromPose(const aswModel* m, const aswPose* p, aswBodies* b);
 void asw_referencePose(aswPose* p);
 
 // The pose of the paper's angles q = {alpha_1, alpha_2, alpha_3, elbow (alpha_4), pronation,
-// alpha_8, alpha_9} [rad]: R_h = R_y(-alpha_1) R_x(alpha_3) R_z(-alpha_2) R0 (docs/model.md §5).
+// alpha_8, alpha_9} [rad]: R_h = R_y(-alpha_1) R_x(alpha_3) R_z(alpha_2) R0 (docs/model.md §5;
+// alpha_2 > 0 is internal rotation).
 // If Ry and RyRx are not NULL they receive R_y(-alpha_1) and R_y(-alpha_1) R_x(alpha_3), the
 // frames of the second and third rotation axes.
 void asw_poseFromAngles(aswPose* p, const aswNum q[ASW_NDOF], aswNum Ry[9], aswNum RyRx[9]);
@@ -520,7 +521,7 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
 // posture (arm hanging, elbow extended, palm forward) they set (docs/model.md §5):
 // alpha4 = -elbow flexion, pronation coordinate = -pronation, alpha8 = -wrist flexion,
 // alpha9 = ulnar deviation, and the humerus by Q = Ry(-flexion) Rx(-abduction)
-// Rz(-external rotation).
+// Rz(-external rotation): alpha1 = flexion, alpha3 = -abduction, alpha2 = -external rotation.
 enum {
   ASW_ANAT_ELBOW_FLEXION = 0,
   ASW_ANAT_PRONATION,           // from full supination

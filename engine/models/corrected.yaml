@@ -94,9 +94,15 @@ bodies:
 
 # Table 1: joint angle limits (male subject); Section 2.2: standard weights of Eq. 1
 # (0.7 for alpha1, 3, 4, 5; 0.8 for alpha2, 6, 9; 1.0 for alpha7, 8).
+# alpha2 is internal rotation (the right-hand turn about the humerus axis pointing up,
+# docs/model.md §5): Table 1's -80..45 deg is 80 deg of external and 45 of internal rotation.
+# The limits are Table 1's, not published ranges of motion: they shape the comfort index
+# (Eq. 1) of the reference model, which this model keeps. Published ranges are wider on both
+# sides but have the same sign pattern, external larger than internal (Boone and Azen 1979:
+# 104 external, 69 internal; AAOS: 90 and 70).
 angles:
   alpha1: {min_deg: -90,  max_deg: 135, weight: 0.7}  # humerus about global Y
-  alpha2: {min_deg: -80,  max_deg: 45,  weight: 0.8}  # humerus about global Z
+  alpha2: {min_deg: -80,  max_deg: 45,  weight: 0.8}  # humerus about global Z, internal +
   alpha3: {min_deg: -100, max_deg: 25,  weight: 0.7}  # humerus about global X
   alpha4: {min_deg: -140, max_deg: 0,   weight: 0.7}  # ulna vs humerus about humerus y
   alpha5: {min_deg: -140, max_deg: 0,   weight: 0.7}  # radius vs humerus about humerus y

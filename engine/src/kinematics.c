@@ -61,7 +61,7 @@ void asw_poseFromAngles(aswPose* p, const aswNum q[ASW_NDOF], aswNum Ry[9], aswN
   aswNum Y[9], X[9], Z[9], T[9], Q[9];
   aswv_rotY(Y, -q[0]);
   aswv_rotX(X, q[2]);
-  aswv_rotZ(Z, -q[1]);
+  aswv_rotZ(Z, q[1]);
   aswv_mulMat3(T, Y, X);
   aswv_mulMat3(Q, T, Z);
   aswv_mulMat3(p->Rh, Q, aswk_R0);
@@ -256,12 +256,13 @@ static void angleW(const aswBodies* b, aswNum alpha[ASW_NANGLE], aswNum w[ASW_NA
   aswNum gy[3], gx[3];
   const aswNum *Rh = b->R[ASW_HUMERUS], *Ru = b->R[ASW_ULNA], *Rr = b->R[ASW_RADIUS],
                *Rp = b->R[ASW_HAND];
-  // Shoulder: Q = R_h R0^T = Ry(-a1) Rx(a3) Rz(-a2) (flexion, adduction, axial rotation), whose
-  // columns are (h_2, h_1, -h_0) (h_j: columns of R_h): Q_ij = e_i . (column of R_h).
+  // Shoulder: Q = R_h R0^T = Ry(-a1) Rx(a3) Rz(a2) (flexion, adduction, internal rotation:
+  // the right-hand turn about the humerus axis pointing up, docs/model.md §5), whose columns
+  // are (h_2, h_1, -h_0) (h_j: columns of R_h): Q_ij = e_i . (column of R_h).
   aswNum y = entryG(NULL, 0, Rh, 0, 1, gy), x = entryG(NULL, 2, Rh, 0, -1, gx);
   alpha[0] = atan2G(y, gy, x, gx, w[0]);  // a1 = atan2(-Q02, Q22)
-  y = entryG(NULL, 1, Rh, 2, -1, gy), x = entryG(NULL, 1, Rh, 1, 1, gx);
-  alpha[1] = atan2G(y, gy, x, gx, w[1]);  // a2 = atan2(-Q10, Q11)
+  y = entryG(NULL, 1, Rh, 2, 1, gy), x = entryG(NULL, 1, Rh, 1, 1, gx);
+  alpha[1] = atan2G(y, gy, x, gx, w[1]);  // a2 = atan2(Q10, Q11)
   x = entryG(NULL, 1, Rh, 0, 1, gx);
   alpha[2] = asinG(x, gx, w[2]);  // a3 = asin(-Q12)
 
@@ -369,7 +370,7 @@ typedef struct {
 } AngleDef;
 
 static const AngleDef angleDefs[ASW_NANGLE] = {
-    {-1, ASW_HUMERUS, 0, 0, 0, 2, 0, 1, -1},          {-1, ASW_HUMERUS, 0, 1, 2, 1, 1, -1, 1},
+    {-1, ASW_HUMERUS, 0, 0, 0, 2, 0, 1, -1},          {-1, ASW_HUMERUS, 0, 1, 2, 1, 1, 1, 1},
     {-1, ASW_HUMERUS, 1, 0, 0, 1, 0, 0, 1},           {ASW_HUMERUS, ASW_ULNA, 0, 2, 0, 0, 0, -1, 1},
     {ASW_HUMERUS, ASW_RADIUS, 0, 2, 0, 0, 0, -1, 1},  {ASW_HUMERUS, ASW_RADIUS, 1, 0, 0, 1, 0, 0, 1},
     {ASW_HUMERUS, ASW_RADIUS, 0, 1, 2, 1, 1, -1, 1},  {ASW_RADIUS, ASW_HAND, 0, 0, 2, 2, 2, 1, 1},

@@ -65,9 +65,9 @@ const char* asw_anatomicalName(int angle) {
 // Anatomical angles -> pose (docs/model.md §5; docs/strength.md S1).
 
 void asw_poseFromAnatomical(aswPose* p, aswNum (*dxdu)[ASW_NDOF], const aswNum u[ASW_NANAT]) {
-  // a1 = flexion, a2 = external rotation, a3 = -abduction; the model's elbow, pronation and
-  // wrist flexion count the other way (docs/model.md §5).
-  const aswNum q[ASW_NDOF] = {u[ASW_ANAT_SHOULDER_FLEXION], u[ASW_ANAT_EXTERNAL_ROTATION],
+  // a1 = flexion, a2 = internal rotation = -external rotation, a3 = -abduction; the model's
+  // elbow, pronation and wrist flexion count the other way too (docs/model.md §5).
+  const aswNum q[ASW_NDOF] = {u[ASW_ANAT_SHOULDER_FLEXION], -u[ASW_ANAT_EXTERNAL_ROTATION],
                               -u[ASW_ANAT_SHOULDER_ABDUCTION], -u[ASW_ANAT_ELBOW_FLEXION],
                               -u[ASW_ANAT_PRONATION], -u[ASW_ANAT_WRIST_FLEXION],
                               u[ASW_ANAT_ULNAR_DEVIATION]};
@@ -75,8 +75,8 @@ void asw_poseFromAnatomical(aswPose* p, aswNum (*dxdu)[ASW_NDOF], const aswNum u
   asw_poseFromAngles(p, q, Ry, T);
   if (!dxdu) return;
   // dQ/da Q^T of each factor is the humerus' angular velocity (global) per unit rate: a1 turns
-  // about -Y, a3 about Ry(-a1) X, a2 about Ry(-a1) Rx(a3) (-Z); the anatomical angle carries
-  // the sign of its definition.
+  // about -Y, a3 about Ry(-a1) X, a2 about Ry(-a1) Rx(a3) Z; the anatomical angle carries
+  // the sign of its definition (u = -a3 for abduction, u = -a2 for external rotation).
   memset(dxdu, 0, sizeof(aswNum) * ASW_NANAT * ASW_NDOF);
   dxdu[ASW_ANAT_ELBOW_FLEXION][3] = -1;
   dxdu[ASW_ANAT_PRONATION][4] = -1;
@@ -85,7 +85,7 @@ void asw_poseFromAnatomical(aswPose* p, aswNum (*dxdu)[ASW_NDOF], const aswNum u
   dxdu[ASW_ANAT_SHOULDER_FLEXION][1] = -1;
   for (int j = 0; j < 3; j++) {
     dxdu[ASW_ANAT_SHOULDER_ABDUCTION][j] = -Ry[3 * j];  // -(Ry e_x), u = -a3
-    dxdu[ASW_ANAT_EXTERNAL_ROTATION][j] = -T[3 * j + 2];  // -(Ry Rx e_z)
+    dxdu[ASW_ANAT_EXTERNAL_ROTATION][j] = -T[3 * j + 2];  // -(Ry Rx e_z), u = -a2
   }
 }
 

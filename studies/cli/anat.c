@@ -91,9 +91,10 @@ void cli_anatToRad(double u[ASW_NANAT], const double deg[ASW_NANAT]) {
 }
 
 // Table 1 angle (alpha_1..9 -> 0..8) behind each anatomical angle and the sign s with
-// u = s * alpha (pronation: alpha7, which the A-C coordinate follows closely).
+// u = s * alpha (pronation: alpha7, which the A-C coordinate follows closely; external
+// rotation: -alpha2, internal rotation being positive, docs/model.md §5).
 static const int kAnatAlpha[ASW_NANAT] = {3, 6, 7, 8, 0, 2, 1};
-static const double kAnatSign[ASW_NANAT] = {-1, -1, -1, 1, 1, -1, 1};
+static const double kAnatSign[ASW_NANAT] = {-1, -1, -1, 1, 1, -1, -1};
 
 void cli_anatRange(const aswModel* m, int angle, double* lo_deg, double* hi_deg) {
   const int ia = kAnatAlpha[angle];

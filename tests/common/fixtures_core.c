@@ -59,10 +59,11 @@ double fixture_rand(unsigned long long* s) {
 }
 
 void fixture_randomPose(aswPose* p, unsigned long long* s) {
+  // R_h = Ry(-a1) Rx(a3) Rz(a2) R0 with the angles of docs/model.md §5 (a2: internal rotation).
   const double d = M_PI / 180;
   double a1 = (-20 + 100 * fixture_rand(s)) * d, a2 = (-60 + 90 * fixture_rand(s)) * d;
   double a3 = (-60 + 70 * fixture_rand(s)) * d;
-  double c1 = cos(-a1), s1 = sin(-a1), c3 = cos(a3), s3 = sin(a3), c2 = cos(-a2), s2 = sin(-a2);
+  double c1 = cos(-a1), s1 = sin(-a1), c3 = cos(a3), s3 = sin(a3), c2 = cos(a2), s2 = sin(a2);
   double Ry[9] = {c1, 0, s1, 0, 1, 0, -s1, 0, c1};
   double Rx[9] = {1, 0, 0, 0, c3, -s3, 0, s3, c3};
   double Rz[9] = {c2, -s2, 0, s2, c2, 0, 0, 0, 1};

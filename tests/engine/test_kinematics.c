@@ -834,12 +834,12 @@ Test(kinematics, angle_signs) {
     cr_assert(fabs(fabs(r.alpha[0]) - eps) < 1e-14, "alpha1 = %.17g", r.alpha[0]);
     assertOthersZero(&r, 1u << 0, "shoulder about Y");
 
-    // alpha2 > 0: external rotation about the humerus long axis (distal, -Z): the humerus
-    // z axis (anterior) turns lateral (-Y).
-    shoulderPose(&p, 2, -s * eps);
+    // alpha2 > 0: internal rotation, the right-hand turn about the humerus long axis pointing
+    // up (+Z): the humerus z axis (anterior) turns medial (+Y).
+    shoulderPose(&p, 2, s * eps);
     probe(&m, &p, &r);
     double zy = r.b.R[ASW_HUMERUS][5];
-    cr_assert(fabs(zy) > 1e-3 && r.alpha[1] * zy < 0, "alpha2 = %g, humerus z_y = %g", r.alpha[1],
+    cr_assert(fabs(zy) > 1e-3 && r.alpha[1] * zy > 0, "alpha2 = %g, humerus z_y = %g", r.alpha[1],
               zy);
     cr_assert(fabs(fabs(r.alpha[1]) - eps) < 1e-14, "alpha2 = %.17g", r.alpha[1]);
     assertOthersZero(&r, 1u << 1, "shoulder about Z");
@@ -899,6 +899,45 @@ Test(kinematics, angle_signs) {
     cr_assert(fabs(dy) > 1e-4 && r.alpha[8] * dy > 0, "alpha9 = %g, P dy = %g", r.alpha[8], dy);
     cr_assert(fabs(r.alpha[8] - s * eps) < 1e-14, "alpha9 = %.17g", r.alpha[8]);
     assertOthersZero(&r, 1u << 8, "wrist[1]");
+  }
+}
+
+// The sign of alpha2 by a posture whose anatomical meaning is known (docs/model.md §5): the
+// upper arm hanging, the elbow flexed 90 deg and the forearm pointing forward, internal rotation
+// swings the hand towards the belly (medial, +Y) and external rotation away from it. alpha2 is
+// positive for internal rotation, both in the pose built from the angles (asw_poseFromAngles)
+// and in the angle read from the bodies (asw_angles) of a humerus turned by hand about +Z.
+Test(kinematics, internal_rotation_is_positive_alpha2) {
+  aswModel m;
+  fixture_paperKinematics(&m);
+  const double rot = 30 * DEG;
+  Probe ref;
+  aswPose p;
+  const aswNum q0[ASW_NDOF] = {0, 0, 0, -90 * DEG, 0, 0, 0};
+  asw_poseFromAngles(&p, q0, NULL, NULL);
+  probe(&m, &p, &ref);
+  cr_assert(ref.P[0] > 0.2, "forearm forward: grip point x = %.3f m", ref.P[0]);
+  for (int s = -1; s <= 1; s += 2) {
+    // From the angles.
+    const aswNum q[ASW_NDOF] = {0, s * rot, 0, -90 * DEG, 0, 0, 0};
+    Probe r;
+    asw_poseFromAngles(&p, q, NULL, NULL);
+    probe(&m, &p, &r);
+    const double dy = r.P[1] - ref.P[1];
+    cr_log_info("alpha2 = %+.0f deg: the hand moves %+.1f mm medially", s * rot / DEG, dy * 1e3);
+    cr_assert(s * dy > 0.1, "alpha2 = %+.0f deg: hand dy = %+.4f m (want %s)", s * rot / DEG, dy,
+              s > 0 ? "medial, > 0.1 m" : "lateral, < -0.1 m");
+    cr_assert(fabs(r.alpha[1] - s * rot) < 1e-14, "alpha2 read back %.17g, want %.17g", r.alpha[1],
+              s * rot);
+    // From the bodies: the humerus turned about global +Z (right-hand rule), the elbow flexed.
+    shoulderPose(&p, 2, s * rot);
+    p.elbow = -90 * DEG;
+    probe(&m, &p, &r);
+    cr_assert(s * (r.P[1] - ref.P[1]) > 0.1, "turn %+.0f deg about +Z: hand dy = %+.4f m",
+              s * rot / DEG, r.P[1] - ref.P[1]);
+    cr_assert(fabs(r.alpha[1] - s * rot) < 1e-14, "turn %+.0f deg about +Z: alpha2 = %.17g",
+              s * rot / DEG, r.alpha[1]);
+    assertOthersZero(&r, (1u << 1) | (1u << 3) | (1u << 4), "internal rotation");
   }
 }
 

@@ -686,6 +686,12 @@ Test(posture, branch_jump_flagged) {
   aswFrame f, prev, first;
   int njump = 0, jumpdeg = -1, nflag = 0;
   double maxsmooth = 0;
+  // A jump is what the solver's rule flags (docs/model.md §7): a change of more than
+  // max(jump_tol, 5 |dtheta|), 0.436 rad at these 5 deg steps. Not jump_tol (0.2 rad) alone:
+  // just before the fold near 257 deg the posture turns steeply but continuously (1 deg steps:
+  // 0.126 rad at 256 deg, then the 0.617 rad fold at 257 deg), and the 5 deg step to 255 deg
+  // moves 0.209 rad of that.
+  const double jumpTol = fmax(0.2, 5 * (5 * DEG));
   for (int i = 0; i <= 72; i++) {
     const double th = i * 5 * DEG;
     cr_assert_eq(asw_solvePosture(&m, d, NULL, &c, th, &f), ASW_OK);
@@ -694,7 +700,7 @@ Test(posture, branch_jump_flagged) {
     if (i == 0) first = f;
     if (i > 0) {
       double jump = maxJointDiff(&f.pose, &prev.pose);
-      if (jump > 0.2) {
+      if (jump > jumpTol) {
         njump++;
         jumpdeg = 5 * i;
         cr_assert(f.flags & ASW_WARN_BRANCH_JUMP,
@@ -711,9 +717,9 @@ Test(posture, branch_jump_flagged) {
   dropData(d);
   double back = maxJointDiff(&f.pose, &first.pose);
   cr_log_info(
-      "knob circle in 5 deg steps: %d jump(s) > 0.2 rad (last at %d deg), %d flagged "
+      "knob circle in 5 deg steps: %d jump(s) > %.3f rad (last at %d deg), %d flagged "
       "frame(s), largest smooth step %.3f rad; pose at 360 deg vs 0 deg: %.3e",
-      njump, jumpdeg, nflag, maxsmooth, back);
+      njump, jumpTol, jumpdeg, nflag, maxsmooth, back);
   cr_assert(njump >= 1 && jumpdeg >= 250 && jumpdeg <= 265,
             "the known jump near 255-260 deg was not seen (%d jumps, last at %d deg)", njump,
             jumpdeg);

@@ -344,7 +344,8 @@ Test(reach, empty_envelope_is_an_error) {
 //------------------------------------------------------------------------------------------------
 // Knob path share
 
-// The default cockpit's knob path is inside the default envelope; a cockpit 2 m away is not.
+// The default cockpit's knob path is inside the default envelope within the default margin; a
+// cockpit 2 m away is not.
 Test(reach, knob_path_share_default_and_far, .timeout = 120) {
   aswModel m;
   loadPaper(&m);
@@ -359,7 +360,17 @@ Test(reach, knob_path_share_default_and_far, .timeout = 120) {
   asw_profileMinJerk(&p, 0, kPi, 8);
   double share = -1;
   int first = 99;
+  // Towards 9 o'clock (the arm adducted and turned in, with internal rotation limited to
+  // Table 1's 45 deg, docs/model.md §5) the path runs along the boundary of the reach set: from
+  // frame 596 on it is up to 12.7 mm outside the bare envelope of 50 000 samples, which more
+  // samples close (200 000: 2.4 mm; docs/geometry.md). That is the sampled envelope's erosion,
+  // which the default margin (10 % of the arm, 59 mm) covers; without a margin the share is
+  // below 1 (it was 1 when alpha2 was read as external rotation).
   cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 100, 0), ASW_OK);
+  cr_log_info("default knob path, no margin: share %.4f, first frame out %d", share, first);
+  cr_assert(share > 0.5 && share < 1 && first > 400, "share %.6f, first out %d", share, first);
+  cr_assert_eq(aswg_knobPathShare(&share, &first, e, &c, &p, 100, aswg_reachDefaultMargin(&m)),
+               ASW_OK);
   cr_assert_float_eq(share, 1.0, 1e-15, "share %.6f, first out %d", share, first);
   cr_assert_eq(first, -1);
 

@@ -3,7 +3,8 @@ muscle lengths (docs/model.md §4-5, docs/muscles.md §4), for checking `armswee
 
 Anatomical angles in degrees, as on the `armsweep muscles` command line:
   sflex, sabd, srot   shoulder flexion, abduction, external rotation
-                      (alpha1 = sflex, alpha3 = -sabd, alpha2 = srot; Q = Ry(-a1) Rx(a3) Rz(-a2))
+                      (alpha1 = sflex, alpha3 = -sabd, alpha2 = -srot, alpha2 being internal
+                      rotation; Q = Ry(-a1) Rx(a3) Rz(a2) = Ry(-sflex) Rx(-sabd) Rz(-srot))
   flex, pron          elbow flexion (alpha4 = -flex), pronation about A-C (psi = -pron)
   wflex, wdev         wrist flexion (alpha8 = -wflex), ulnar deviation (alpha9 = wdev)
 """
