@@ -16,7 +16,7 @@
 # other joint held by the fixture, gravity off.
 #
 # Which data are fitted. The model is calibrated for steering: the measurements at joint angles
-# inside the range the default turn spans (shoulder flexion 15-71 deg, elbow flexion 34-79
+# inside the range the default turn spans (shoulder flexion 21-66 deg, elbow flexion 35-79
 # deg; docs/validation.md §4) are fitted; those outside it, and the second source of an action
 # already fitted, are held out and reported, not tuned.
 #
@@ -220,7 +220,7 @@ measurements:
   - id: shoulder_flexion_0
     action: shoulder_flexion
     pose_deg: {elbow_flexion: 0, pronation: 90}
-    posture_note: arm hanging (outside the driving range, 15-71 deg)
+    posture_note: arm hanging (outside the driving range, 21-66 deg)
     mean_Nm: 89.9
     sd_Nm: 22.5
     sd_assumed: true
@@ -247,7 +247,7 @@ measurements:
   - id: elbow_flexion_105
     action: elbow_flexion
     pose_deg: {elbow_flexion: 105, pronation: 0}
-    posture_note: derived, 20 % below [Ts93]'s peak (outside the driving range, 34-79 deg)
+    posture_note: derived, 20 % below [Ts93]'s peak (outside the driving range, 35-79 deg)
     mean_Nm: 55.6
     sd_Nm: 14.6
     n: 18
