@@ -536,9 +536,10 @@ static void writeStudy(Rep* R) {
     if (strcmp(r->subj_model[s], "paper") != 0) continue;
     aswr_docPara(R->d,
                  "The paper model is the reproduction of Pennestr\xc3\xac et al. (2007) with its "
-                 "published muscle data. It is over capacity on ordinary turns even for a healthy "
-                 "arm (its muscle set lacks prime movers and its strengths were never compared "
-                 "with people: docs/validation.md \xc2\xa7" "1\xe2\x80\x93" "3), so its FAIL is a "
+                 "published muscle data. Even a healthy arm cannot steer ordinary turns with it "
+                 "(its steering capacity is negative on part of the turn: its muscle set lacks "
+                 "prime movers and its strengths were never compared with people: "
+                 "docs/validation.md \xc2\xa7" "1\xe2\x80\x93" "3), so its FAIL is a "
                  "finding about the paper's data, not about the subject. For design and "
                  "assessment use the corrected model (model: corrected), calibrated to measured "
                  "strength.",
