@@ -4,7 +4,6 @@
 // every part (humerus), the FIXED parts (every segment) and the GRIPPED parts (humerus, and the
 // forearm outside the wrist zone). Queries only read them.
 #include "clearance.h"
-#include "armsweep_units.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -12,12 +11,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "armsweep_units.h"
+
 struct aswgClearance_ {
   aswgMesh* all;      // every part: humerus
   aswgMesh* fixed;    // FIXED parts: ulna, radius, hand (NULL when there is none)
   aswgMesh* gripped;  // GRIPPED parts: ulna and radius clipped at the wrist zone (NULL if none)
 };
-
 
 void aswg_armShapeDefault(aswgArmShape* s, const aswModel* m) {
   // docs/geometry.md, "Capsule radii": reference-subject values scaled by the stature ratio.
@@ -73,20 +73,22 @@ aswStatus aswg_clearanceCreate(aswgClearance** out, const aswgPart* parts, size_
                                aswError* err) {
   if (out) *out = NULL;
   if (!out || !parts || nparts == 0) {
-    return asw_setError(err, ASW_ERR_INVALID, "aswg_clearanceCreate: error: no cockpit parts given");
+    return asw_setError(err, ASW_ERR_INVALID,
+                        "aswg_clearanceCreate: error: no cockpit parts given");
   }
   size_t nfixed = 0, ngripped = 0;
   for (size_t i = 0; i < nparts; i++) {
     const char* nm = parts[i].name ? parts[i].name : "";
     if (!parts[i].mesh) {
-      return asw_setError(err, ASW_ERR_INVALID, "aswg_clearanceCreate: error: part %zu '%s' has no mesh", i,
-                  nm);
+      return asw_setError(err, ASW_ERR_INVALID,
+                          "aswg_clearanceCreate: error: part %zu '%s' has no mesh", i, nm);
     }
     if (parts[i].role != ASWG_PART_FIXED && parts[i].role != ASWG_PART_GRIPPED) {
-      return asw_setError(err, ASW_ERR_INVALID,
-                  "aswg_clearanceCreate: error: part %zu '%s': unknown role %d (ASWG_PART_FIXED "
-                  "or ASWG_PART_GRIPPED)",
-                  i, nm, parts[i].role);
+      return asw_setError(
+          err, ASW_ERR_INVALID,
+          "aswg_clearanceCreate: error: part %zu '%s': unknown role %d (ASWG_PART_FIXED "
+          "or ASWG_PART_GRIPPED)",
+          i, nm, parts[i].role);
     }
     if (parts[i].role == ASWG_PART_FIXED) nfixed++;
     if (parts[i].role == ASWG_PART_GRIPPED) ngripped++;
@@ -230,9 +232,9 @@ aswStatus aswg_rimTorus(aswgTorus* t, const aswCockpit* c, double tube, aswError
   }
   if (!(tube > 0 && tube < c->radius)) {
     return asw_setError(err, ASW_ERR_INVALID,
-                "aswg_rimTorus: error: rim tube radius %g mm must be > 0 and below the rim "
-                "radius %g mm",
-                aswu_toMm(tube), aswu_toMm(c->radius));
+                        "aswg_rimTorus: error: rim tube radius %g mm must be > 0 and below the rim "
+                        "radius %g mm",
+                        aswu_toMm(tube), aswu_toMm(c->radius));
   }
   for (int i = 0; i < 3; i++)
     t->center[i] = c->center[i];
@@ -326,6 +328,7 @@ double aswg_torusCapsuleClearance(const aswgTorus* t, const double a[3], const d
   // grid points 1/N apart no basin can hide below the grid by more than |d|^2 / (4 N^2), and
   // each grid minimum is refined to rounding within its two neighbouring cells.
   enum { N = 32 };
+
   double g[N + 1];
   for (int i = 0; i <= N; i++)
     g[i] = coreDist2(&L, (double)i / N, NULL, NULL);
@@ -342,16 +345,16 @@ double aswg_torusCapsuleClearance(const aswgTorus* t, const double a[3], const d
   return sqrt(best) - t->r - radius;
 }
 
-aswStatus aswg_rimClearanceEval(double dist[ASWG_NSEGMENT], int* interference,
-                                const aswgTorus* t, const aswModel* m, const aswgArmShape* s,
-                                const aswBodies* b, aswSide side) {
+aswStatus aswg_rimClearanceEval(double dist[ASWG_NSEGMENT], int* interference, const aswgTorus* t,
+                                const aswModel* m, const aswgArmShape* s, const aswBodies* b,
+                                aswSide side) {
   if (interference) *interference = 0;
   if (!dist || !t || !m || !s || !b) return ASW_ERR_INVALID;
   double a[ASWG_NSEGMENT][3], e[ASWG_NSEGMENT][3];
   aswg_armCapsules(a, e, m, s, b, side);
   dist[ASW_HAND] = (double)INFINITY;  // the hand holds the rim
-  dist[ASW_HUMERUS] = aswg_torusCapsuleClearance(t, a[ASW_HUMERUS], e[ASW_HUMERUS],
-                                                 s->radius[ASW_HUMERUS]);
+  dist[ASW_HUMERUS] =
+      aswg_torusCapsuleClearance(t, a[ASW_HUMERUS], e[ASW_HUMERUS], s->radius[ASW_HUMERUS]);
   const double* D = a[ASW_HAND];
   const int fore[2] = {ASW_ULNA, ASW_RADIUS};
   for (int j = 0; j < 2; j++) {

@@ -45,9 +45,9 @@
 #include <utility>
 #include <vector>
 
-#include "aswg.h"
 #include "armsweep_io.h"
 #include "armsweep_units.h"
+#include "aswg.h"
 
 namespace {
 
@@ -460,8 +460,8 @@ aswStatus writeFileAtomic(const char* path, const std::string& text, aswError* e
   char msg[4600];
   int rc = aswio_writeFile(path, text.data(), text.size(), msg, sizeof(msg));
   if (rc == ASWIO_OK) return ASW_OK;
-  return setError(err, rc == ASWIO_EBAD ? ASW_ERR_INVALID : ASW_ERR_IO, path, "%s: error: %s",
-                  path, msg);
+  return setError(err, rc == ASWIO_EBAD ? ASW_ERR_INVALID : ASW_ERR_IO, path, "%s: error: %s", path,
+                  msg);
 }
 
 }  // namespace

@@ -82,7 +82,6 @@ aswStatus aswg_reachSample(double* pts, const aswModel* m, size_t n) {
   return ASW_OK;
 }
 
-
 // Number of distinct points among pts (n x 3), counting at most `cap` (exact comparison).
 static int distinctPoints(const double* pts, size_t n, int cap) {
   int nd = 0;
@@ -146,25 +145,27 @@ aswStatus aswg_reachEnvelopeSide(aswgEnvelope** out, const aswModel* m, size_t n
   }
   const char* name = m->name[0] ? m->name : "(unnamed)";
   if (kind != ASWG_HULL && kind != ASWG_ALPHA) {
-    return asw_setError(err, ASW_ERR_INVALID,
-                "aswg_reachEnvelope: error: model '%s': unknown envelope kind %d (ASWG_HULL or "
-                "ASWG_ALPHA)",
-                name, kind);
+    return asw_setError(
+        err, ASW_ERR_INVALID,
+        "aswg_reachEnvelope: error: model '%s': unknown envelope kind %d (ASWG_HULL or "
+        "ASWG_ALPHA)",
+        name, kind);
   }
   if (n < ASWG_REACH_MIN_SAMPLES || n > ASWG_REACH_MAX_SAMPLES) {
     return asw_setError(err, ASW_ERR_INVALID,
-                "aswg_reachEnvelope: error: model '%s': %zu samples (must be %d..%d)", name, n,
-                ASWG_REACH_MIN_SAMPLES, ASWG_REACH_MAX_SAMPLES);
+                        "aswg_reachEnvelope: error: model '%s': %zu samples (must be %d..%d)", name,
+                        n, ASWG_REACH_MIN_SAMPLES, ASWG_REACH_MAX_SAMPLES);
   }
   // Limits: finite, min <= max (asw_checkModel requires min < max; equal is a zero range here).
   for (int k = 0; k < ASWG_REACH_NCOORD; k++) {
     const int a = kAngle[k];
     const double lo = m->alpha_min[a], hi = m->alpha_max[a];
     if (!isfinite(lo) || !isfinite(hi) || lo > hi) {
-      return asw_setError(err, ASW_ERR_INVALID,
-                  "aswg_reachEnvelope: error: model '%s': alpha%d limits %.6g..%.6g deg (must be "
-                  "finite, min <= max)",
-                  name, a + 1, aswu_toDeg(lo), aswu_toDeg(hi));
+      return asw_setError(
+          err, ASW_ERR_INVALID,
+          "aswg_reachEnvelope: error: model '%s': alpha%d limits %.6g..%.6g deg (must be "
+          "finite, min <= max)",
+          name, a + 1, aswu_toDeg(lo), aswu_toDeg(hi));
     }
   }
 
@@ -180,11 +181,12 @@ aswStatus aswg_reachEnvelopeSide(aswgEnvelope** out, const aswModel* m, size_t n
   const int nd = distinctPoints(pts, n, 4);
   if (nd < 4) {
     free(pts);
-    return asw_setError(err, ASW_ERR_RANGE,
-                "aswg_reachEnvelope: error: model '%s': the joint limits leave %d distinct grip "
-                "point%s in %zu samples: the reach envelope is empty (the ranges of alpha1-4 and "
-                "alpha7-9 are zero)",
-                name, nd, nd == 1 ? "" : "s", n);
+    return asw_setError(
+        err, ASW_ERR_RANGE,
+        "aswg_reachEnvelope: error: model '%s': the joint limits leave %d distinct grip "
+        "point%s in %zu samples: the reach envelope is empty (the ranges of alpha1-4 and "
+        "alpha7-9 are zero)",
+        name, nd, nd == 1 ? "" : "s", n);
   }
 
   // Points on a plane or a line up to rounding (e.g. only the elbow moves): no volume, and
@@ -193,11 +195,12 @@ aswStatus aswg_reachEnvelopeSide(aswgEnvelope** out, const aswModel* m, size_t n
   const double th = thickness(pts, n);
   if (th < kMinThickness) {
     free(pts);
-    return asw_setError(err, ASW_ERR_RANGE,
-                "aswg_reachEnvelope: error: model '%s': the joint limits leave a reach set "
-                "without volume (the %zu grip points lie on a plane or a line, thickness %.2g m: "
-                "give more joint coordinates a range)",
-                name, n, th);
+    return asw_setError(
+        err, ASW_ERR_RANGE,
+        "aswg_reachEnvelope: error: model '%s': the joint limits leave a reach set "
+        "without volume (the %zu grip points lie on a plane or a line, thickness %.2g m: "
+        "give more joint coordinates a range)",
+        name, n, th);
   }
 
   aswError e2;
@@ -211,24 +214,25 @@ aswStatus aswg_reachEnvelopeSide(aswgEnvelope** out, const aswModel* m, size_t n
     if (v >= kMinVolume) return ASW_OK;
     aswg_envelopeFree(*out);
     *out = NULL;
-    return asw_setError(err, ASW_ERR_RANGE,
-                "aswg_reachEnvelope: error: model '%s': the joint limits leave a reach set "
-                "without volume (%.3g mm^3: the grip points lie on a surface or a line; give "
-                "more joint coordinates a range)",
-                name, v * 1e9);
+    return asw_setError(
+        err, ASW_ERR_RANGE,
+        "aswg_reachEnvelope: error: model '%s': the joint limits leave a reach set "
+        "without volume (%.3g mm^3: the grip points lie on a surface or a line; give "
+        "more joint coordinates a range)",
+        name, v * 1e9);
   }
   if (st == ASW_ERR_INVALID) {
     // The points are finite and at least 4 distinct: the shim refused them for lying on one
     // plane or line. Too few coordinates have a range for the reach set to have a volume.
     return asw_setError(err, ASW_ERR_RANGE,
-                "aswg_reachEnvelope: error: model '%s': the joint limits leave a reach set "
-                "without volume (%s)",
-                name, e2.msg);
+                        "aswg_reachEnvelope: error: model '%s': the joint limits leave a reach set "
+                        "without volume (%s)",
+                        name, e2.msg);
   }
   if (st == ASW_ERR_NUMERIC) {
-    return asw_setError(err, st,
-                "aswg_reachEnvelope: error: model '%s': %s; use a larger alpha, or more samples",
-                name, e2.msg);
+    return asw_setError(
+        err, st, "aswg_reachEnvelope: error: model '%s': %s; use a larger alpha, or more samples",
+        name, e2.msg);
   }
   if (err) *err = e2;
   return st;
@@ -258,8 +262,7 @@ double aswg_reachDefaultMargin(const aswModel* m) {
 }
 
 aswStatus aswg_knobPathShare(double* share, int* first_out_frame, const aswgEnvelope* e,
-                             const aswCockpit* c, const aswProfile* p, double rate,
-                             double margin) {
+                             const aswCockpit* c, const aswProfile* p, double rate, double margin) {
   if (share) *share = 0;
   if (first_out_frame) *first_out_frame = -1;
   const int nf = aswg_profileFrameCount(p, rate);

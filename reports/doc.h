@@ -39,7 +39,7 @@ typedef struct aswrCell_ {
   char text[400];  // plain text (when nnum == 0)
   int nnum;        // 1 or 2 numbers (joined by " … ") instead of text
   aswrNum num[ASWR_CELL_NUMS];
-  char cls[16];  // CSS class ("pass", "fail", "rank", ...)
+  char cls[16];     // CSS class ("pass", "fail", "rank", ...)
   char suffix[32];  // words after a single number, e.g. "(3 o'clock)" ("" for none)
 } aswrCell;
 

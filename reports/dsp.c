@@ -8,7 +8,7 @@
 // C11's CMPLX; glibc defines it through a GCC builtin that clang 14 lacks. The values here are
 // finite, so re + im * I gives the same number.
 #ifndef CMPLX
-#define CMPLX(re, im) ((double)(re) + (double)(im) * (double complex)I)
+#  define CMPLX(re, im) ((double)(re) + (double)(im) * (double complex)I)
 #endif
 
 // The prewarped analog cut-off of the design: tan(pi fc / fs), moved for a forward-backward

@@ -6,11 +6,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "armsweep_io.h"
+#include "armsweep_units.h"
 #include "dsp.h"
 #include "emgmsg.h"
-#include "armsweep_io.h"
 #include "svg.h"
-#include "armsweep_units.h"
 
 void asws_emgDefaultOptions(aswsEmgOptions* o) {
   memset(o, 0, sizeof(*o));
@@ -655,9 +655,8 @@ void asws_emgSvg(aswrBuf* b, const aswsEmgResult* res, const char* title) {
                m->muscle, m->channel, m->peak_error, lag, r);
       snprintf(lp, sizeof(lp), "predicted (%s)", m->muscle);
       snprintf(lm, sizeof(lm), "EMG, mean of %d (%s)", res->ntrial, m->channel);
-      aswrAxes ax = {
-          head, "time [s]", "activation [% MVC]", res->t[0], res->t[res->n - 1], 0, top * 1.05,
-          (double)NAN,  NULL};
+      aswrAxes ax = {head, "time [s]", "activation [% MVC]", res->t[0], res->t[res->n - 1],
+                     0,    top * 1.05, (double)NAN,          NULL};
       aswrSeries s[2] = {{lp, x, yp, (int)res->n}, {lm, x, ym, (int)res->n}};
       aswr_bufPrintf(b, "<g transform=\"translate(0 %d)\">", kPlotH * k);
       aswr_svgLines(b, &ax, s, 2);

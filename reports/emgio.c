@@ -21,10 +21,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "emg.h"
-#include "emgmsg.h"
 #include "armsweep_io.h"
 #include "armsweep_units.h"
+#include "emg.h"
+#include "emgmsg.h"
 
 aswStatus asws_emgFail(aswError* err, aswStatus code, const char* where, int line, const char* fmt,
                        ...) {

@@ -13,9 +13,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "rank.h"
 #include "armsweep_io.h"
 #include "h5attr.h"
+#include "rank.h"
 
 // Full-precision number for CSV ("" for NaN).
 static void csvNum(FILE* out, double v) {
@@ -141,7 +141,8 @@ int aswr_writeRankingCsv(FILE* out, const aswrResults* r, const aswrRanking* rk,
   // A partial reading: a comment line first (pandas: comment="#"), and every row's note says so.
   if (r->partial[0]) {
     fputs("# ", out);
-    for (const char* p = r->partial; *p; p++) fputc(*p == '\n' || *p == '\r' ? ' ' : *p, out);
+    for (const char* p = r->partial; *p; p++)
+      fputc(*p == '\n' || *p == '\r' ? ' ' : *p, out);
     fputc('\n', out);
   }
   fputs(
@@ -238,24 +239,30 @@ static int writeKeyGroup(hid_t f, const aswrResults* r, const aswrRanking* rk) {
     val[c] = aswr_keyValue(r, rk->key, (int64_t)c);
     why[c] = rk->excl[c];
   }
-  bad |= asws_h5WriteNumbers1(g, "rank", H5T_STD_I32LE, H5T_NATIVE_INT32, N, rk->rank, "1",
-                  "rank of the case among its subject's usable layouts, 1 = best; 0 = listed "
-                  "apart (see reasons)");
-  bad |= asws_h5WriteNumbers1(g, "order", H5T_STD_I64LE, H5T_NATIVE_INT64, N, rk->order, "1",
-                  "case indices, subject by subject: ranked best first, then those listed apart; "
-                  "cases not run last");
-  bad |= asws_h5WriteNumbers1(g, "subject_first", H5T_STD_I64LE, H5T_NATIVE_INT64, S + 1, rk->first, "1",
-                  "start of each subject's block in order; the last entry starts the cases not "
-                  "run");
+  bad |= asws_h5WriteNumbers1(
+      g, "rank", H5T_STD_I32LE, H5T_NATIVE_INT32, N, rk->rank, "1",
+      "rank of the case among its subject's usable layouts, 1 = best; 0 = listed "
+      "apart (see reasons)");
+  bad |= asws_h5WriteNumbers1(
+      g, "order", H5T_STD_I64LE, H5T_NATIVE_INT64, N, rk->order, "1",
+      "case indices, subject by subject: ranked best first, then those listed apart; "
+      "cases not run last");
+  bad |= asws_h5WriteNumbers1(
+      g, "subject_first", H5T_STD_I64LE, H5T_NATIVE_INT64, S + 1, rk->first, "1",
+      "start of each subject's block in order; the last entry starts the cases not "
+      "run");
   bad |= asws_h5WriteNumbers1(g, "n_ranked", H5T_STD_I64LE, H5T_NATIVE_INT64, S, rk->nranked, "1",
-                  "usable (ranked) layouts of each subject");
-  bad |= asws_h5WriteNumbers1(g, "value", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, val, kd->unit, kd->label);
-  bad |= asws_h5WriteNumbers1(g, "decided_by", H5T_STD_I8LE, H5T_NATIVE_INT8, N, rk->decided, "1",
-                  "index into tie_chain of the key that placed the case after the one above it "
-                  "(0: the ranking key; > 0: a tie-breaker; len(tie_chain): case index); -1: "
-                  "first or listed apart");
-  bad |= asws_h5WriteNumbers1(g, "reasons", H5T_STD_U32LE, H5T_NATIVE_UINT32, N, why, "1",
-                  "reasons for listing the case apart (bit mask, see /reason_bits); 0 = ranked");
+                              "usable (ranked) layouts of each subject");
+  bad |= asws_h5WriteNumbers1(g, "value", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, val, kd->unit,
+                              kd->label);
+  bad |= asws_h5WriteNumbers1(
+      g, "decided_by", H5T_STD_I8LE, H5T_NATIVE_INT8, N, rk->decided, "1",
+      "index into tie_chain of the key that placed the case after the one above it "
+      "(0: the ranking key; > 0: a tie-breaker; len(tie_chain): case index); -1: "
+      "first or listed apart");
+  bad |= asws_h5WriteNumbers1(
+      g, "reasons", H5T_STD_U32LE, H5T_NATIVE_UINT32, N, why, "1",
+      "reasons for listing the case apart (bit mask, see /reason_bits); 0 = ranked");
   char* chain[ASWR_NKEY + 1];
   for (int i = 0; i < rk->nchain; i++)
     chain[i] = (char*)(uintptr_t)aswr_keyDef(rk->chain[i])->name;
@@ -287,15 +294,18 @@ int aswr_writeRankingH5(const char* path, const aswrResults* r, const aswrRankin
   struct tm tm;
   gmtime_r(&t, &tm);
   strftime(now, sizeof(now), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  int bad = asws_h5AttrStr(f, "format_name", "armsweep-ranking") | asws_h5AttrI64(f, "format_version", 1) |
-            asws_h5AttrStr(f, "results_file", r->path) | asws_h5AttrStr(f, "study_name", r->study_name) |
-            asws_h5AttrStr(f, "study_sha256", r->study_sha256) | asws_h5AttrStr(f, "results_state", r->state) |
+  int bad = asws_h5AttrStr(f, "format_name", "armsweep-ranking") |
+            asws_h5AttrI64(f, "format_version", 1) | asws_h5AttrStr(f, "results_file", r->path) |
+            asws_h5AttrStr(f, "study_name", r->study_name) |
+            asws_h5AttrStr(f, "study_sha256", r->study_sha256) |
+            asws_h5AttrStr(f, "results_state", r->state) |
             asws_h5AttrI64(f, "results_n_done", r->n_done) |
-            asws_h5AttrStr(f, "results_finished_utc", r->finished_utc) | asws_h5AttrStr(f, "created_utc", now) |
+            asws_h5AttrStr(f, "results_finished_utc", r->finished_utc) |
+            asws_h5AttrStr(f, "created_utc", now) |
             asws_h5AttrStr(f, "rules",
-                    "see docs/reports.md: usable layouts ranked per subject by the "
-                    "key; ties at display precision ordered by the tie chain, then "
-                    "case index; other layouts listed apart with reasons");
+                           "see docs/reports.md: usable layouts ranked per subject by the "
+                           "key; ties at display precision ordered by the tie chain, then "
+                           "case index; other layouts listed apart with reasons");
   const hsize_t N = (hsize_t)r->n;
   bad |= writeStr(f, "subject", r->subject, (hsize_t)r->nsub, "subject profile names");
   int64_t* ci = malloc(sizeof(int64_t) * (N ? N : 1));
@@ -312,9 +322,9 @@ int aswr_writeRankingH5(const char* path, const aswrResults* r, const aswrRankin
   }
   if (ok) {
     bad |= asws_h5WriteNumbers1(f, "case", H5T_STD_I64LE, H5T_NATIVE_INT64, N, ci, "1",
-                    "case index (as in results.h5)");
+                                "case index (as in results.h5)");
     bad |= asws_h5WriteNumbers1(f, "reasons", H5T_STD_U32LE, H5T_NATIVE_UINT32, N, why, "1",
-                    "reasons for listing the case apart, whatever the key (bit mask)");
+                                "reasons for listing the case apart, whatever the key (bit mask)");
     bad |= writeStr(f, "reason_text", text, N, "the reasons in plain words (\"\" = usable)");
     static const char* const bits[] = {
         "1 not run",           "2 not solved (did not converge, error)",
@@ -351,7 +361,9 @@ int aswr_writeRankingH5(const char* path, const aswrResults* r, const aswrRankin
 int aswr_checkOutput(const aswrResults* r, const char* out, char* msg, size_t cap) {
   static const char* const kRunFiles[] = {"manifest.json", "study.yaml", "sessions.jsonl",
                                           "run_status.json", ".lock"};
+
   enum { kNRun = sizeof(kRunFiles) / sizeof(kRunFiles[0]) };
+
   char names[kNRun][4200];
   const char* in[kNRun + 1];
   int n = 0;

@@ -305,7 +305,8 @@ static void writeHead(Rep* R) {
   strftime(now, sizeof(now), "%Y-%m-%d %H:%M UTC", &tm);
   // What the results are, first: a complete run, a partial one with its counts, or a copy.
   int64_t ndone = 0;
-  for (int64_t c = 0; c < r->n; c++) ndone += r->status[c] != ASWR_ST_NOT_RUN;
+  for (int64_t c = 0; c < r->n; c++)
+    ndone += r->status[c] != ASWR_ST_NOT_RUN;
   htmlf(R, "<p class=\"meta\">Results: ");
   esc(R, r->path);
   // The state is text of the results file, escaped like every other.
@@ -349,6 +350,7 @@ static void writeHead(Rep* R) {
 // ranges, or it fails for a person of the profile at mean - 1 SD strength; else green. why:
 // the reasons in words (no numbers: the table gives them with their sources).
 #define GRADE_DEMAND_AMBER 0.5
+
 static const char* gradeOf(const aswrResults* r, int64_t c, int pass, char* why, size_t cap) {
   why[0] = '\0';
   if (!pass) return "RED";
@@ -438,7 +440,9 @@ static void writeSummary(Rep* R) {
         aswr_cellText(&row[j + 1], "%s%s%s%s", grade, why[0] ? ": " : "", why,
                       r->partial[0] ? " (partial reading)" : "");
         snprintf(row[j + 1].cls, sizeof(row[j + 1].cls), "%s",
-                 grade[0] == 'G' ? "green" : grade[0] == 'A' ? "amber" : "fail");
+                 grade[0] == 'G'   ? "green"
+                 : grade[0] == 'A' ? "amber"
+                                   : "fail");
       }
       j += 2;
       for (int i = 0; i < R->nlay; i++) {
@@ -539,7 +543,9 @@ static void writeStudy(Rep* R) {
                  "published muscle data. Even a healthy arm cannot steer ordinary turns with it "
                  "(its steering capacity is negative on part of the turn: its muscle set lacks "
                  "prime movers and its strengths were never compared with people: "
-                 "docs/validation.md \xc2\xa7" "1\xe2\x80\x93" "3), so its FAIL is a "
+                 "docs/validation.md \xc2\xa7"
+                 "1\xe2\x80\x93"
+                 "3), so its FAIL is a "
                  "finding about the paper's data, not about the subject. For design and "
                  "assessment use the corrected model (model: corrected), calibrated to measured "
                  "strength.",
@@ -863,8 +869,7 @@ static void jointTable(Rep* R, int64_t c) {
 // The muscles with the highest peak activations of case c, into idx (count returned).
 static int topMuscles(Rep* R, int64_t c, int* idx, int want) {
   const aswrResults* r = R->r;
-  if (r->nmus == 0 || aswr_readRow(r, ASWS_PATH(ACT), c, R->row, r->nmus) != 0)
-    return 0;
+  if (r->nmus == 0 || aswr_readRow(r, ASWS_PATH(ACT), c, R->row, r->nmus) != 0) return 0;
   int n = 0;
   for (int m = 0; m < r->nmus; m++) {
     double v = R->row[m];
@@ -1453,9 +1458,8 @@ static void writeAssessment(Rep* R) {
 static void writeSignature(Rep* R) {
   htmlf(R, "<section id=\"signature-section\">");
   aswr_docHeading(R->d, 2, "signature", "Signature");
-  aswr_docPara(R->d,
-               "I have read this report and judged the person's steering of this vehicle with it.",
-               1);
+  aswr_docPara(
+      R->d, "I have read this report and judged the person's steering of this vehicle with it.", 1);
   if (R->d->format == ASWR_FMT_HTML) {
     htmlf(R,
           "<div class=\"signature\">"

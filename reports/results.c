@@ -23,7 +23,7 @@
 
 // Required per-case scalar datasets (f64 [N]) and where they go.
 typedef struct {
-  int id;  // output id (studies/schema.h)
+  int id;      // output id (studies/schema.h)
   size_t off;  // offset of the double* member in aswrResults
 } ScalarDef;
 
@@ -193,7 +193,8 @@ static double* readDoubles(hid_t f, const char* path, hsize_t n, hsize_t k, int*
     *code = fail(msg, cap, ASWR_EIO, "out of memory reading %s", path);
     return NULL;
   }
-  for (size_t i = 0; cases && i < cnt; i++) v[i] = (double)NAN;
+  for (size_t i = 0; cases && i < cnt; i++)
+    v[i] = (double)NAN;
   if (cnt && (cases ? readCaseAll(cases, f, path, H5T_NATIVE_DOUBLE,
                                   sizeof(double) * (k ? (size_t)k : 1), k, v)
                     : readAll(f, path, H5T_NATIVE_DOUBLE, v)) != 0) {
@@ -218,9 +219,9 @@ static char** readStrings(hid_t f, const char* path, int* n, int* code, char* ms
   H5Tclose(ft);
   if (!isstr || dims[0] > kMaxNames) {
     H5Dclose(d);
-    *code = fail(msg, cap, ASWR_EINPUT,
-                 "dataset %s is not a variable-length string list (of at most %d)", path,
-                 kMaxNames);
+    *code =
+        fail(msg, cap, ASWR_EINPUT,
+             "dataset %s is not a variable-length string list (of at most %d)", path, kMaxNames);
     return NULL;
   }
   size_t cnt = (size_t)dims[0];
@@ -272,8 +273,7 @@ static char* readScalarString(hid_t f, const char* path) {
     // One variable-length string, nothing else (a list would be written past &v).
     hid_t sp = d >= 0 ? H5Dget_space(d) : -1, ft = d >= 0 ? H5Dget_type(d) : -1;
     const int one = sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1 && ft >= 0 &&
-                    H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0 &&
-                    !isVirtual(d);
+                    H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0 && !isVirtual(d);
     if (ft >= 0) H5Tclose(ft);
     if (one && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &v) >= 0 && v) {
       out = strdup(v);
@@ -495,13 +495,13 @@ static int readCases(aswrResults* r, hid_t f, char* msg, size_t cap) {
   memset(r->status, 0, n1);
   memset(r->n_frames, 0, n1 * sizeof(int32_t));
   memset(r->fcount, 0, n1 * ASWR_NFS * sizeof(int32_t));
-  for (size_t c = 0; c < n1; c++) r->subj[c] = -1;
-  if (N > 0 &&
-      (readCaseAll(r, f, ASWS_PATH(STATUS), H5T_NATIVE_UINT8, 1, 0, r->status) != 0 ||
-       readCaseAll(r, f, ASWS_PATH(SUBJECT), H5T_NATIVE_INT32, 4, 0, r->subj) != 0 ||
-       readCaseAll(r, f, ASWS_PATH(NFRAMES), H5T_NATIVE_INT32, 4, 0, r->n_frames) != 0 ||
-       readCaseAll(r, f, ASWS_PATH(FSTATUS), H5T_NATIVE_INT32, 4 * ASWR_NFS, ASWR_NFS,
-                   r->fcount) != 0)) {
+  for (size_t c = 0; c < n1; c++)
+    r->subj[c] = -1;
+  if (N > 0 && (readCaseAll(r, f, ASWS_PATH(STATUS), H5T_NATIVE_UINT8, 1, 0, r->status) != 0 ||
+                readCaseAll(r, f, ASWS_PATH(SUBJECT), H5T_NATIVE_INT32, 4, 0, r->subj) != 0 ||
+                readCaseAll(r, f, ASWS_PATH(NFRAMES), H5T_NATIVE_INT32, 4, 0, r->n_frames) != 0 ||
+                readCaseAll(r, f, ASWS_PATH(FSTATUS), H5T_NATIVE_INT32, 4 * ASWR_NFS, ASWR_NFS,
+                            r->fcount) != 0)) {
     return fail(msg, cap, ASWR_EIO, "cannot read the case table of '%s'", r->path);
   }
   for (int64_t c = 0; c < r->n; c++) {
@@ -531,7 +531,8 @@ static int readCases(aswrResults* r, hid_t f, char* msg, size_t cap) {
     *memberD(r, kScalars[i].off) = v;
   }
   for (size_t i = 0; i < sizeof(kJointRows) / sizeof(kJointRows[0]); i++) {
-    double* v = readDoubles(f, asws_outputPath(kJointRows[i].id), N, ASWR_NJOINT, &code, msg, cap, r);
+    double* v =
+        readDoubles(f, asws_outputPath(kJointRows[i].id), N, ASWR_NJOINT, &code, msg, cap, r);
     if (!v) return code;
     *memberD(r, kJointRows[i].off) = v;
   }
@@ -563,8 +564,7 @@ static void readEnvelopeAxis(aswrResults* r, hid_t f) {
       H5Dclose(d);
       r->rate_hz = (double)mhz / 1000.0;
     }
-  } else if ((r->bin_theta = optionalDoubles(f, "/theta_bin_deg", (hsize_t)r->env_len, 0,
-                                             NULL))) {
+  } else if ((r->bin_theta = optionalDoubles(f, "/theta_bin_deg", (hsize_t)r->env_len, 0, NULL))) {
     r->env = ASWR_ENV_BINNED;
   }
 }
@@ -684,8 +684,8 @@ static int openFile(aswrResults* r, const char* path, char* msg, size_t cap) {
   return ASWR_OK;
 }
 
-int aswr_openRun(aswrResults* r, const char* dir, const aswrShards* sh, const char* note,
-                 char* msg, size_t cap) {
+int aswr_openRun(aswrResults* r, const char* dir, const aswrShards* sh, const char* note, char* msg,
+                 size_t cap) {
   memset(r, 0, sizeof(*r));
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
   if (cap) msg[0] = '\0';
@@ -768,8 +768,10 @@ static int readSlab(const aswrResults* r, const char* dset, int64_t c, hid_t mty
         at = mid;
         break;
       }
-      if (r->shard_index[mid] < sh) lo = mid + 1;
-      else hi = mid - 1;
+      if (r->shard_index[mid] < sh)
+        lo = mid + 1;
+      else
+        hi = mid - 1;
     }
     size_t nel = 1;
     for (int k = 1; k < rank; k++)

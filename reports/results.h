@@ -69,17 +69,17 @@ typedef struct aswrResults_ {
 
   // Subjects.
   int nsub;
-  char** subject;     // [nsub]
-  char** subj_desc;   // [nsub] ("" when absent)
-  char** subj_model;  // [nsub]
-  char** subj_side;   // [nsub]
-  double* stature_m;  // [nsub] (NaN when absent)
-  double* mass_kg;    // [nsub]
+  char** subject;       // [nsub]
+  char** subj_desc;     // [nsub] ("" when absent)
+  char** subj_model;    // [nsub]
+  char** subj_side;     // [nsub]
+  double* stature_m;    // [nsub] (NaN when absent)
+  double* mass_kg;      // [nsub]
   double* strength_sd;  // [nsub] relative SD of the strength, NULL in results without it
-  double* strength;   // [nsub][nmus] (NULL when absent)
-  double* F0_N;       // [nsub][nmus] (NULL when absent)
-  double* amin_deg;   // [nsub][9] (NULL when absent)
-  double* amax_deg;   // [nsub][9]
+  double* strength;     // [nsub][nmus] (NULL when absent)
+  double* F0_N;         // [nsub][nmus] (NULL when absent)
+  double* amin_deg;     // [nsub][9] (NULL when absent)
+  double* amax_deg;     // [nsub][9]
 
   // Per case (n cases).
   int64_t n;
@@ -145,8 +145,8 @@ int aswr_runDir(const char* path, char* dir, size_t cap);
 // dir/results.h5, the per-case values from the listed shards only (each checked for the shape
 // results.h5 gives the dataset before it is read). note: "" or the partial reading's
 // description (kept in r->partial). Returns as aswr_open.
-int aswr_openRun(aswrResults* r, const char* dir, const aswrShards* sh, const char* note,
-                 char* msg, size_t cap);
+int aswr_openRun(aswrResults* r, const char* dir, const aswrShards* sh, const char* note, char* msg,
+                 size_t cap);
 
 // Close the file and free everything; safe on a zeroed struct.
 void aswr_close(aswrResults* r);

@@ -26,8 +26,7 @@ static void svgOpen(aswrBuf* b, int W, int H, const char* cls, const char* title
   aswr_bufEsc(b, title);
   aswr_bufPrintf(b, "</title><rect x=\"0\" y=\"0\" width=\"%d\" height=\"%d\" fill=\"#fff\"/>", W,
                  H);
-  aswr_bufPrintf(b, "<text x=\"%d\" y=\"20\" font-size=\"%d\" font-weight=\"bold\">", title_x,
-                 fs);
+  aswr_bufPrintf(b, "<text x=\"%d\" y=\"20\" font-size=\"%d\" font-weight=\"bold\">", title_x, fs);
   aswr_bufEsc(b, title);
   aswr_bufPuts(b, "</text>");
 }
@@ -78,7 +77,6 @@ static void plotFrame(aswrBuf* b, const Frame* f, const char* xlabel, const char
   aswr_bufEsc(b, ylabel);
   aswr_bufPuts(b, "</text></g>");
 }
-
 
 // The y grid lines and their labels.
 static void yTicks(aswrBuf* b, const Frame* f) {

@@ -28,24 +28,42 @@ static const char* const kActionValues[] = {
 static const char* const kJointValues[] = {"shoulder", "elbow", "forearm", "wrist", NULL};
 static const char* const kUseValues[] = {"fit", "holdout", NULL};
 
-#define ANGLE_KEY(n) \
-  {.name = (n), .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = -360, .max = 360, .unit = "deg"}
-static const ysKey kPoseKeys[] = {
-    ANGLE_KEY("elbow_flexion"),    ANGLE_KEY("pronation"),          ANGLE_KEY("wrist_flexion"),
-    ANGLE_KEY("ulnar_deviation"),  ANGLE_KEY("shoulder_flexion"),   ANGLE_KEY("shoulder_abduction"),
-    ANGLE_KEY("external_rotation"), {0}};
-static const ysKey kMuscleName = {.name = "muscle", .type = YS_STRING, .flags = YS_MIN | YS_MAX,
-                                  .min = 1, .max = 47};
-static const ysKey kForce = {.name = "force", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX,
-                             .min = 0, .max = 1e5, .unit = "N"};
+#define ANGLE_KEY(n)                                                                   \
+  {                                                                                    \
+    .name = (n), .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = -360, .max = 360, \
+    .unit = "deg"                                                                      \
+  }
+static const ysKey kPoseKeys[] = {ANGLE_KEY("elbow_flexion"),     ANGLE_KEY("pronation"),
+                                  ANGLE_KEY("wrist_flexion"),     ANGLE_KEY("ulnar_deviation"),
+                                  ANGLE_KEY("shoulder_flexion"),  ANGLE_KEY("shoulder_abduction"),
+                                  ANGLE_KEY("external_rotation"), {0}};
+static const ysKey kMuscleName = {
+    .name = "muscle", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 1, .max = 47};
+static const ysKey kForce = {.name = "force",
+                             .type = YS_NUMBER,
+                             .flags = YS_MIN_EXCL | YS_MAX,
+                             .min = 0,
+                             .max = 1e5,
+                             .unit = "N"};
 static const ysKey kJoint = {.name = "joint", .type = YS_ENUM, .values = kJointValues};
-static const ysKey kGroupKeys[] = {
-    {.name = "name", .type = YS_STRING, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1, .max = 47},
-    {.name = "muscles", .type = YS_SEQ, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1,
-     .max = ASW_MAXMUS, .item = &kMuscleName},
-    {.name = "published_F0_N", .type = YS_SEQ, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 2,
-     .max = 2, .item = &kForce},
-    {0}};
+static const ysKey kGroupKeys[] = {{.name = "name",
+                                    .type = YS_STRING,
+                                    .flags = YS_REQUIRED | YS_MIN | YS_MAX,
+                                    .min = 1,
+                                    .max = 47},
+                                   {.name = "muscles",
+                                    .type = YS_SEQ,
+                                    .flags = YS_REQUIRED | YS_MIN | YS_MAX,
+                                    .min = 1,
+                                    .max = ASW_MAXMUS,
+                                    .item = &kMuscleName},
+                                   {.name = "published_F0_N",
+                                    .type = YS_SEQ,
+                                    .flags = YS_REQUIRED | YS_MIN | YS_MAX,
+                                    .min = 2,
+                                    .max = 2,
+                                    .item = &kForce},
+                                   {0}};
 static const ysKey kGroupItem = {.name = "group", .type = YS_MAP, .keys = kGroupKeys};
 static const ysKey kMeasKeys[] = {
     {.name = "id", .type = YS_STRING, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1, .max = 63},
@@ -53,29 +71,54 @@ static const ysKey kMeasKeys[] = {
     {.name = "pose_deg", .type = YS_MAP, .keys = kPoseKeys},
     {.name = "posture_note", .type = YS_STRING, .flags = YS_MAX, .max = 255},
     {.name = "balance", .type = YS_SEQ, .flags = YS_MAX, .max = 4, .item = &kJoint},
-    {.name = "mean_Nm", .type = YS_NUMBER, .flags = YS_REQUIRED | YS_MIN_EXCL | YS_MAX, .min = 0,
-     .max = 1000, .unit = "N*m"},
-    {.name = "sd_Nm", .type = YS_NUMBER, .flags = YS_REQUIRED | YS_MIN_EXCL | YS_MAX, .min = 0,
-     .max = 1000, .unit = "N*m"},
+    {.name = "mean_Nm",
+     .type = YS_NUMBER,
+     .flags = YS_REQUIRED | YS_MIN_EXCL | YS_MAX,
+     .min = 0,
+     .max = 1000,
+     .unit = "N*m"},
+    {.name = "sd_Nm",
+     .type = YS_NUMBER,
+     .flags = YS_REQUIRED | YS_MIN_EXCL | YS_MAX,
+     .min = 0,
+     .max = 1000,
+     .unit = "N*m"},
     {.name = "sd_assumed", .type = YS_BOOL},
     {.name = "n", .type = YS_INTEGER, .flags = YS_MIN | YS_MAX, .min = 1, .max = 1000000},
-    {.name = "source", .type = YS_STRING, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1,
+    {.name = "source",
+     .type = YS_STRING,
+     .flags = YS_REQUIRED | YS_MIN | YS_MAX,
+     .min = 1,
      .max = 31},
     {.name = "use", .type = YS_ENUM, .flags = YS_REQUIRED, .values = kUseValues},
     {0}};
 static const ysKey kMeasItem = {.name = "measurement", .type = YS_MAP, .keys = kMeasKeys};
 static const ysKey kCalKeys[] = {
-    {.name = "calibration", .type = YS_STRING, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1,
+    {.name = "calibration",
+     .type = YS_STRING,
+     .flags = YS_REQUIRED | YS_MIN | YS_MAX,
+     .min = 1,
      .max = 63},
     {.name = "description", .type = YS_STRING, .flags = YS_MAX, .max = 255},
-    {.name = "model", .type = YS_STRING, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1,
+    {.name = "model",
+     .type = YS_STRING,
+     .flags = YS_REQUIRED | YS_MIN | YS_MAX,
+     .min = 1,
      .max = 255},
     {.name = "regularization", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 1e3},
     {.name = "factor_range", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 1, .max = 100},
-    {.name = "groups", .type = YS_SEQ, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1,
-     .max = ASWS_CAL_MAXGROUP, .item = &kGroupItem},
-    {.name = "measurements", .type = YS_SEQ, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1,
-     .max = ASWS_CAL_MAXMEAS, .item = &kMeasItem},
+    {.name = "groups",
+     .type = YS_SEQ,
+     .flags = YS_REQUIRED | YS_MIN | YS_MAX,
+     .min = 1,
+     .max = ASWS_CAL_MAXGROUP,
+     .item = &kGroupItem},
+    {.name = "measurements",
+     .type = YS_SEQ,
+     .flags = YS_REQUIRED | YS_MIN | YS_MAX,
+     .min = 1,
+     .max = ASWS_CAL_MAXMEAS,
+     .item = &kMeasItem},
     {0}};
 static const ysKey kCalSchema = {.name = "calibration", .type = YS_MAP, .keys = kCalKeys};
 
@@ -91,7 +134,8 @@ static int muscleIndex(const aswModel* m, const char* name) {
 
 static void readGroups(ysCtx* y, aswsCalib* c, struct fy_node* seq) {
   c->ngroups = ys_count(seq);
-  for (int i = 0; i < ASW_MAXMUS; i++) c->group_of[i] = -1;
+  for (int i = 0; i < ASW_MAXMUS; i++)
+    c->group_of[i] = -1;
   for (int g = 0; g < c->ngroups; g++) {
     struct fy_node* n = ys_item(seq, g);
     aswsCalGroup* G = &c->groups[g];
@@ -106,7 +150,8 @@ static void readGroups(ysCtx* y, aswsCalib* c, struct fy_node* seq) {
       int mi = muscleIndex(&c->model, name);
       if (mi < 0) {
         const char* names[ASW_MAXMUS];
-        for (int i = 0; i < c->model.nmus; i++) names[i] = c->model.mus[i].name;
+        for (int i = 0; i < c->model.nmus; i++)
+          names[i] = c->model.mus[i].name;
         const char* sug = ys_suggest(name, names, c->model.nmus);
         ys_report(y, ASW_ERR_INVALID, mn,
                   "'/groups/%d/muscles/%d': model '%s' has no muscle '%s'%s%s%s", g, k,
@@ -123,11 +168,13 @@ static void readGroups(ysCtx* y, aswsCalib* c, struct fy_node* seq) {
       G->mus[G->nmus++] = mi;
     }
     struct fy_node* pf = ys_get(n, "published_F0_N");
-    for (int k = 0; k < 2; k++) ys_nodeNumber(ys_item(pf, k), &G->published[k]);
+    for (int k = 0; k < 2; k++)
+      ys_nodeNumber(ys_item(pf, k), &G->published[k]);
     // Bounds: from half the smaller to twice the larger published sum (factor_range), relative
     // to the model's own sum of F0_N.
     aswNum base = 0;
-    for (int k = 0; k < G->nmus; k++) base += c->base_F0[G->mus[k]];
+    for (int k = 0; k < G->nmus; k++)
+      base += c->base_F0[G->mus[k]];
     if (G->nmus > 0 && !(base > 0)) {
       ys_report(y, ASW_ERR_INVALID, n, "'/groups/%d': the muscles of group '%s' have no force", g,
                 G->name);
@@ -211,8 +258,7 @@ aswStatus asws_loadCalibration(aswsCalib* c, const char* path, const char* model
     aswStatus ms = asw_loadModel(&c->model, c->model_path, &merr);
     if (ms != ASW_OK) {
       ys_report(&y, ms == ASW_ERR_IO ? ASW_ERR_IO : ASW_ERR_INVALID, ys_get(root, "model"),
-                "'/model' = '%s': cannot load the model (%s):\n%s", name, c->model_path,
-                merr.msg);
+                "'/model' = '%s': cannot load the model (%s):\n%s", name, c->model_path, merr.msg);
     } else {
       for (int i = 0; i < c->model.nmus; i++) {
         c->base_F0[i] = c->model.mus[i].F0 / c->model.mus[i].F0_scale;

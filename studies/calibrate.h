@@ -19,31 +19,31 @@ enum { ASWS_CAL_MAXGROUP = 24, ASWS_CAL_MAXMEAS = 96 };
 
 typedef struct aswsCalMeas_ {
   char id[64];
-  int action;                // ASW_ACT_*
-  aswNum u[ASW_NANAT];       // posture [rad]
-  unsigned balance;          // ASW_BALANCE_* (joints the muscles must hold)
-  aswNum mean, sd;           // [N m]
-  int sd_assumed;            // 1: the source gives no SD (the file's SD is an assumption)
-  int n;                     // subjects (0 = not given)
-  int holdout;               // 1: reported, not fitted
-  char source[32];           // the source's key in the file
-  char note[256];            // posture_note
-  int line;                  // line in the file
+  int action;           // ASW_ACT_*
+  aswNum u[ASW_NANAT];  // posture [rad]
+  unsigned balance;     // ASW_BALANCE_* (joints the muscles must hold)
+  aswNum mean, sd;      // [N m]
+  int sd_assumed;       // 1: the source gives no SD (the file's SD is an assumption)
+  int n;                // subjects (0 = not given)
+  int holdout;          // 1: reported, not fitted
+  char source[32];      // the source's key in the file
+  char note[256];       // posture_note
+  int line;             // line in the file
 } aswsCalMeas;
 
 typedef struct aswsCalGroup_ {
   char name[48];
   int nmus;
-  int mus[ASW_MAXMUS];       // muscle indices in the model
-  aswNum published[2];       // published sums of the muscles' F0 [N]
-  aswNum lo, hi;             // bounds of the factor on the model's F0_N [-]
+  int mus[ASW_MAXMUS];  // muscle indices in the model
+  aswNum published[2];  // published sums of the muscles' F0 [N]
+  aswNum lo, hi;        // bounds of the factor on the model's F0_N [-]
 } aswsCalGroup;
 
 typedef struct aswsCalib_ {
   char name[64];
   char path[1024];
   char model_path[1024];
-  aswModel model;            // as loaded (with its F0_scale applied)
+  aswModel model;              // as loaded (with its F0_scale applied)
   aswNum base_F0[ASW_MAXMUS];  // the model file's F0_N: F0 / F0_scale [N]
   aswNum reg, factor_range;
   int ngroups;
@@ -72,8 +72,8 @@ typedef struct aswsCalResult_ {
   aswNum objective;                 // the minimized sum
   aswNum chi2_fit;                  // its data part (without the regularization)
   int evaluations;
-  int nlopt_result;                 // NLopt's result code (> 0: success)
-  int inside_fit, n_fit;            // fitted measurements within mean +- SD, of how many
+  int nlopt_result;       // NLopt's result code (> 0: success)
+  int inside_fit, n_fit;  // fitted measurements within mean +- SD, of how many
   int inside_holdout, n_holdout;
 } aswsCalResult;
 

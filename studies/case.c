@@ -144,8 +144,7 @@ static void accumulateLoads(aswsCaseResult* r, const aswsCase* c, const aswFrame
   if (c->loads.capacity && fr->margin < r->margin_min) {
     r->margin_min = fr->margin, r->margin_min_t = fr->t, r->margin_min_theta = th;
   }
-  if (c->loads.capacity && c->loads.capacity_low_scale > 0 &&
-      fr->margin_low < r->margin_low_min) {
+  if (c->loads.capacity && c->loads.capacity_low_scale > 0 && fr->margin_low < r->margin_low_min) {
     r->margin_low_min = fr->margin_low, r->margin_low_min_t = fr->t;
     r->margin_low_min_theta = th;
   }
@@ -242,7 +241,8 @@ aswStatus asws_solveCase(const aswsCase* c, aswData* d, aswsCaseResult* r, aswsF
     int hit = 0;
     if (clear) {
       if (!solved || frameClearance(c, rimp, &shape, &fr, dist, &hit) != 0) {
-        for (int k = 0; k < ASWG_NSEGMENT; k++) dist[k] = (double)NAN;
+        for (int k = 0; k < ASWG_NSEGMENT; k++)
+          dist[k] = (double)NAN;
         hit = 0;
         r->nunchecked++;
       } else {

@@ -28,8 +28,8 @@ typedef struct aswsCase_ {
   int nframes;                // frames to run (frame i at t = t_start + i / rate)
   aswSteering steering;
   aswOption options;
-  aswLoadOption loads;        // turn_dir is set from the profile by asws_solveCase
-  int solve_loads;            // 0: posture only
+  aswLoadOption loads;  // turn_dir is set from the profile by asws_solveCase
+  int solve_loads;      // 0: posture only
   // Reach (nullable): the subject's envelope (arm frame, aswg_reachEnvelope); the share of the
   // knob path inside it or within reach_margin [m] is computed before any frame; with
   // skip_outside a path that leaves it is not solved (status out of reach).
@@ -68,8 +68,8 @@ typedef struct aswsCaseResult_ {
   double worst_t, worst_theta;         // its time [s] and angle [rad] (NaN: none)
   // Reach check (NaN share when not checked).
   double reach_share;
-  int reach_first_out;                 // first frame outside the envelope, -1: none
-  int reach_skipped;                   // 1: skipped by skip_outside
+  int reach_first_out;  // first frame outside the envelope, -1: none
+  int reach_skipped;    // 1: skipped by skip_outside
   // Over the solved frames (status ok, joint limit or over capacity); NaN when none.
   int nsolved;
   double H_peak, H_peak_t, H_peak_theta, H_sum;
@@ -77,7 +77,7 @@ typedef struct aswsCaseResult_ {
   // Over the solved frames with loads; NaN when none.
   int nloaded;
   double demand_peak, demand_peak_t, demand_peak_theta;
-  double torque_peak;                  // peak |torque required| [N m]
+  double torque_peak;                                             // peak |torque required| [N m]
   double margin_min, margin_min_t, margin_min_theta;              // capacity on
   double margin_low_min, margin_low_min_t, margin_low_min_theta;  // capacity_low_scale > 0
   double eq_residual_max;
@@ -90,7 +90,7 @@ typedef struct aswsCaseResult_ {
   double clearance_min, clearance_min_theta;
   int nhit, nunchecked;
   double hit_t, hit_theta;
-  unsigned hit_segments;               // bit k: segment k interferes on some frame
+  unsigned hit_segments;  // bit k: segment k interferes on some frame
 } aswsCaseResult;
 
 // Observer of every frame run (after its loads and clearance): clear is the per-segment

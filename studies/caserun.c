@@ -12,7 +12,7 @@
 
 // The value(s) of output `id` in record r, as type T (records are 8-byte aligned per field).
 #define FIELD_AT(r, i, T) ((T*)(void*)((r)->buf + (r)->off[asws_outputPos(s, i)]))
-#define FIELD(r, id, T) FIELD_AT(r, ASWS_OUT_##id, T)
+#define FIELD(r, id, T)   FIELD_AT(r, ASWS_OUT_##id, T)
 
 static void clearRecord(const aswsStudy* s, aswsRecord* r) {
   asws_recordClear(s, r, r->buf);
@@ -42,7 +42,8 @@ static int envFrame(void* user, int i, const aswFrame* fr, const double* clear, 
   const int st = fr->status <= ASW_FRAME_NOT_RUN ? (int)fr->status : ASW_FRAME_NO_CONVERGENCE;
   if (!e->env || st > ASW_FRAME_OVER_CAPACITY || fr->nmus == 0) return 0;
   if (s->envelope == ASWS_ENV_FRAMES) {
-    for (int k = 0; k < nm; k++) e->env[(size_t)i * nm + k] = (float)fr->act[k];
+    for (int k = 0; k < nm; k++)
+      e->env[(size_t)i * nm + k] = (float)fr->act[k];
   } else if (s->envelope == ASWS_ENV_BINNED) {
     double b = floor((thd - s->bin_from) / s->bin_step);
     if (b >= 0 && b < s->nbins) {
@@ -121,7 +122,8 @@ int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r) {
   asws_studyCase(s, idx, &c, &mj, p, &subj);
   *FIELD(r, CASE, int64_t) = idx;
   *FIELD(r, SUBJECT, int32_t) = subj;
-  for (int k = 0; k < ASWS_NPARAM; k++) *FIELD_AT(r, ASWS_OUT_P_CENTER_X + k, double) = p[k];
+  for (int k = 0; k < ASWS_NPARAM; k++)
+    *FIELD_AT(r, ASWS_OUT_P_CENTER_X + k, double) = p[k];
   const int low = c.loads.capacity_low_scale > 0;
 
   EnvFill ef = {s, s->envelope != ASWS_ENV_NONE ? FIELD(r, ENV, float) : NULL,
@@ -133,7 +135,8 @@ int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r) {
   if (!isnan(res.reach_share)) *FIELD(r, REACH_SHARE, double) = res.reach_share;
   if (res.reach_skipped) *FIELD(r, REACH_FILTERED, uint8_t) = 1;
   int32_t* fcount = FIELD(r, FSTATUS, int32_t);
-  for (int k = 0; k <= ASW_FRAME_NOT_RUN; k++) fcount[k] = res.fstatus[k];
+  for (int k = 0; k <= ASW_FRAME_NOT_RUN; k++)
+    fcount[k] = res.fstatus[k];
   if (s->clearance && !isnan(res.clearance_min)) {
     *FIELD(r, CLR_MIN, double) = aswu_toMm(res.clearance_min);
     *FIELD(r, CLR_MIN_TH, double) = degOf(res.clearance_min_theta);

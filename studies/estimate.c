@@ -31,8 +31,10 @@ static double now_s(void) {
 
 int asws_autoShardCases(const aswsStudy* s, size_t rec_bytes) {
   int64_t k = 8;
-  while (k < 4096 && k * 32 < s->ncases) k *= 2;
-  while (k > 1 && (double)k * rec_bytes > 64.0 * 1024 * 1024) k /= 2;
+  while (k < 4096 && k * 32 < s->ncases)
+    k *= 2;
+  while (k > 1 && (double)k * rec_bytes > 64.0 * 1024 * 1024)
+    k /= 2;
   return (int)k;
 }
 
@@ -95,6 +97,7 @@ aswStatus asws_estimate(const aswsStudy* s, int64_t cases, int threads, int64_t 
   if (sample_s > 0 && e->cases > 0) {
     // Time a few cases spread over the range, on one thread, until sample_s has passed.
     enum { kMaxSample = 8 };
+
     const int m = e->cases < kMaxSample ? (int)e->cases : kMaxSample;
     unsigned char* recs = malloc(rec.bytes * (size_t)m);
     aswData* d = asw_makeData(&s->subjects[0].model);
@@ -150,7 +153,8 @@ static double freeBytes(const char* path) {
 static void fmtBytes(char* buf, size_t cap, double b) {
   static const char* const u[] = {"B", "kB", "MB", "GB", "TB", "PB"};
   int i = 0;
-  while (b >= 1000 && i < 5) b /= 1000, i++;
+  while (b >= 1000 && i < 5)
+    b /= 1000, i++;
   snprintf(buf, cap, i ? "%.1f %s" : "%.0f %s", b, u[i]);
 }
 
@@ -197,8 +201,8 @@ int asws_checkLimits(const aswsStudy* s, const aswsEstimate* e, const char* out_
              how, d, x, ASWS_DEFAULT_DISK_GB);
   } else if (fr >= 0 && e->disk_bytes > fr) {
     fmtBytes(x, sizeof(x), fr);
-    snprintf(msg, cap, "the run's results are %s at %s, more than the %s free in '%s'", how, d,
-             x, out_dir);
+    snprintf(msg, cap, "the run's results are %s at %s, more than the %s free in '%s'", how, d, x,
+             out_dir);
   } else if (ram > 0 && e->memory_bytes > ram) {
     fmtBytes(x, sizeof(x), ram);
     snprintf(msg, cap, "the run needs about %s of memory, more than the %s of this machine", m, x);

@@ -77,8 +77,8 @@ void asws_h5ReadAttrStr(hid_t obj, const char* name, char* out, size_t cap) {
   H5Aclose(a);
 }
 
-int asws_h5WriteNumbers1(hid_t loc, const char* name, hid_t ft, hid_t mt, hsize_t n,
-                         const void* v, const char* units, const char* long_name) {
+int asws_h5WriteNumbers1(hid_t loc, const char* name, hid_t ft, hid_t mt, hsize_t n, const void* v,
+                         const char* units, const char* long_name) {
   hid_t sp = H5Screate_simple(1, &n, NULL);
   hid_t d = H5Dcreate2(loc, name, ft, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   herr_t rc = d >= 0 && n > 0 ? H5Dwrite(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) : d >= 0 ? 0 : -1;

@@ -28,7 +28,7 @@ void asws_h5ReadAttrStr(hid_t obj, const char* name, char* out, size_t cap);
 
 // A 1-D dataset of n numbers (file type ft, memory type mt) with its units and long_name
 // attributes. 0, or -1.
-int asws_h5WriteNumbers1(hid_t loc, const char* name, hid_t ft, hid_t mt, hsize_t n,
-                         const void* v, const char* units, const char* long_name);
+int asws_h5WriteNumbers1(hid_t loc, const char* name, hid_t ft, hid_t mt, hsize_t n, const void* v,
+                         const char* units, const char* long_name);
 
 #endif  // ASWS_H5ATTR_H

@@ -25,10 +25,10 @@
 #include <unistd.h>
 #include <zlib.h>
 
-#include "aswg.h"
 #include "armsweep_io.h"
-#include "h5attr.h"
 #include "armsweep_units.h"
+#include "aswg.h"
+#include "h5attr.h"
 
 enum { kChunkBytes = 1 << 20, kCompactBytes = 16 << 10, kMaxRank = 3 };
 
@@ -49,8 +49,7 @@ void asws_h5Quiet(void) {
 // taken wherever it is.
 static herr_t walkCb(unsigned n, const H5E_error2_t* e, void* data) {
   char* buf = data;
-  if (e->desc && e->desc[0] &&
-      (!buf[0] || (strstr(e->desc, "errno") && !strstr(buf, "errno")))) {
+  if (e->desc && e->desc[0] && (!buf[0] || (strstr(e->desc, "errno") && !strstr(buf, "errno")))) {
     snprintf(buf, 400, "%s", e->desc);
   }
   (void)n;
@@ -112,7 +111,8 @@ static void oneLine(char* out, size_t cap, const char* desc) {
     const char* em = nend + strlen(kMessage);
     const char* q = strchr(em, '\'');
     const char* end = colon && colon < en ? colon : en;
-    while (end > desc && (end[-1] == ' ' || end[-1] == ',')) end--;
+    while (end > desc && (end[-1] == ' ' || end[-1] == ','))
+      end--;
     int what = (int)(end - desc);
     snprintf(out, cap, "%.*s%s%.*s (errno %ld)", what, desc, what ? ": " : "",
              q ? (int)(q - em) : 200, em, eno);
@@ -186,9 +186,11 @@ static hid_t h5Type(aswsType t, int in_memory) {
   }
   return in_memory ? H5T_NATIVE_DOUBLE : H5T_IEEE_F64LE;
 }
+
 static hid_t fileType(aswsType t) {
   return h5Type(t, 0);
 }
+
 static hid_t memType(aswsType t) {
   return h5Type(t, 1);
 }
@@ -263,7 +265,8 @@ static void makeGroups(hid_t f, const char* path) {
 // Rows (cases) per chunk of a chunked dataset of shape dims (chunks of at most kChunkBytes).
 static hsize_t chunkRows(const aswsOutput* o, int rank, const hsize_t* dims) {
   size_t row = asws_typeSize(o->type);
-  for (int k = 1; k < rank; k++) row *= dims[k];
+  for (int k = 1; k < rank; k++)
+    row *= dims[k];
   hsize_t rows = row > 0 ? kChunkBytes / row : 1;
   if (rows > dims[0]) rows = dims[0];
   return rows < 1 ? 1 : rows;
@@ -272,7 +275,8 @@ static hsize_t chunkRows(const aswsOutput* o, int rank, const hsize_t* dims) {
 // Whether a dataset of shape dims is stored compact (else chunked, filtered when level > 0).
 static int isCompact(const aswsOutput* o, int rank, const hsize_t* dims) {
   size_t bytes = asws_typeSize(o->type);
-  for (int k = 0; k < rank; k++) bytes *= dims[k];
+  for (int k = 0; k < rank; k++)
+    bytes *= dims[k];
   return bytes <= kCompactBytes;
 }
 
@@ -291,7 +295,8 @@ static hid_t chunkedDcpl(const aswsOutput* o, int rank, const hsize_t* dims, int
     return dcpl;
   }
   hsize_t chunk[kMaxRank];
-  for (int k = 1; k < rank; k++) chunk[k] = dims[k];
+  for (int k = 1; k < rank; k++)
+    chunk[k] = dims[k];
   chunk[0] = chunkRows(o, rank, dims);
   H5Pset_chunk(dcpl, rank, chunk);
   H5Pset_fill_value(dcpl, memType(o->type), fill);
@@ -321,8 +326,8 @@ static void gather(const aswsRecord* layout, int i, size_t nbytes, const unsigne
   }
 }
 
-static void scatter(const aswsRecord* layout, int i, size_t nbytes, unsigned char* recs,
-                    int count, const unsigned char* col) {
+static void scatter(const aswsRecord* layout, int i, size_t nbytes, unsigned char* recs, int count,
+                    const unsigned char* col) {
   for (int c = 0; c < count; c++) {
     memcpy(recs + (size_t)c * layout->bytes + layout->off[i], col + (size_t)c * nbytes, nbytes);
   }
@@ -333,14 +338,16 @@ static void scatter(const aswsRecord* layout, int i, size_t nbytes, unsigned cha
 
 // HDF5's shuffle filter (H5Zshuffle.c): byte j of element i goes to j * n + i; bytes beyond
 // the last whole element stay at the end.
-static void shuffleBytes(unsigned char* dst, const unsigned char* src, size_t nbytes, size_t esize) {
+static void shuffleBytes(unsigned char* dst, const unsigned char* src, size_t nbytes,
+                         size_t esize) {
   if (esize <= 1) {
     memcpy(dst, src, nbytes);
     return;
   }
   const size_t n = nbytes / esize;
   for (size_t j = 0; j < esize; j++) {
-    for (size_t i = 0; i < n; i++) dst[j * n + i] = src[i * esize + j];
+    for (size_t i = 0; i < n; i++)
+      dst[j * n + i] = src[i * esize + j];
   }
   memcpy(dst + n * esize, src + n * esize, nbytes - n * esize);
 }
@@ -407,7 +414,8 @@ int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
       // A chunk is always whole: the rows past the dataset's end hold the fill value.
       const hsize_t have = dims[0] - r0 < rows ? dims[0] - r0 : rows;
       gather(layout, i, nb, recs + (size_t)r0 * layout->bytes, (int)have, raw);
-      for (size_t b = (size_t)have * nb; b < (size_t)rows * nb; b += es) memcpy(raw + b, fill, es);
+      for (size_t b = (size_t)have * nb; b < (size_t)rows * nb; b += es)
+        memcpy(raw + b, fill, es);
       const size_t rawn = (size_t)rows * nb;
       shuffleBytes(shuf, raw, rawn, es);
       uLongf zn = (uLongf)(cap - used);
@@ -424,8 +432,8 @@ int asws_h5PackShard(const aswsStudy* s, const aswsRecord* layout, int count,
   return 0;
 }
 
-double asws_h5StoredBytesPerCase(const aswsStudy* s, const aswsRecord* layout,
-                                 int64_t shard_cases, int count, const unsigned char* recs) {
+double asws_h5StoredBytesPerCase(const aswsStudy* s, const aswsRecord* layout, int64_t shard_cases,
+                                 int count, const unsigned char* recs) {
   const aswsOutput* o;
   const int nout = asws_outputs(s, &o);
   double total = 0;
@@ -459,9 +467,9 @@ double asws_h5StoredBytesPerCase(const aswsStudy* s, const aswsRecord* layout,
   return total;
 }
 
-int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* dir,
-                      int64_t shard, int64_t first, int count, const unsigned char* recs,
-                      int complete, const aswsPacked* pk, char* msg, size_t cap) {
+int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* dir, int64_t shard,
+                      int64_t first, int count, const unsigned char* recs, int complete,
+                      const aswsPacked* pk, char* msg, size_t cap) {
   char name[64], path[2048], tmp[2100];
   asws_shardName(name, sizeof(name), shard);
   snprintf(path, sizeof(path), "%s/%s", dir, name);
@@ -488,15 +496,18 @@ int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* 
   }
   char now[32];
   utcNow(now, sizeof(now));
-  bool ok = asws_h5AttrStr(f, "format_name", "armsweep-shard") == 0 && asws_h5AttrI64(f, "format_version", 1) == 0 &&
-            asws_h5AttrI64(f, "shard_index", shard) == 0 && asws_h5AttrI64(f, "first_case", first) == 0 &&
-            asws_h5AttrI64(f, "n_cases", count) == 0 && asws_h5AttrI64(f, "complete", complete) == 0 &&
-            asws_h5AttrStr(f, "study_sha256", s->sha256) == 0 &&
-            asws_h5AttrStr(f, "study_canonical_sha256", s->canon_sha256) == 0 &&
-            asws_h5AttrStr(f, "inputs_sha256", s->inputs_sha256) == 0 &&
-            asws_h5AttrStr(f, "armsweep_version", asw_version()) == 0 &&
-            asws_h5AttrStr(f, "git_rev", asw_gitrev()) == 0 &&
-            asws_h5AttrStr(f, "build_arith", asw_buildArith()) == 0 && asws_h5AttrStr(f, "written_utc", now) == 0;
+  bool ok =
+      asws_h5AttrStr(f, "format_name", "armsweep-shard") == 0 &&
+      asws_h5AttrI64(f, "format_version", 1) == 0 && asws_h5AttrI64(f, "shard_index", shard) == 0 &&
+      asws_h5AttrI64(f, "first_case", first) == 0 && asws_h5AttrI64(f, "n_cases", count) == 0 &&
+      asws_h5AttrI64(f, "complete", complete) == 0 &&
+      asws_h5AttrStr(f, "study_sha256", s->sha256) == 0 &&
+      asws_h5AttrStr(f, "study_canonical_sha256", s->canon_sha256) == 0 &&
+      asws_h5AttrStr(f, "inputs_sha256", s->inputs_sha256) == 0 &&
+      asws_h5AttrStr(f, "armsweep_version", asw_version()) == 0 &&
+      asws_h5AttrStr(f, "git_rev", asw_gitrev()) == 0 &&
+      asws_h5AttrStr(f, "build_arith", asw_buildArith()) == 0 &&
+      asws_h5AttrStr(f, "written_utc", now) == 0;
   for (int i = 0; ok && i < nout; i++) {
     hsize_t dims[kMaxRank];
     int rank = shapeOf(s, &o[i], (hsize_t)count, dims);
@@ -560,7 +571,8 @@ int asws_typeParse(const char* name, aswsType* t) {
 
 size_t asws_columnBytes(const aswsColumn* c) {
   size_t n = asws_typeSize(c->type);
-  for (int k = 1; k < c->rank; k++) n *= (size_t)c->inner[k - 1];
+  for (int k = 1; k < c->rank; k++)
+    n *= (size_t)c->inner[k - 1];
   return n;
 }
 
@@ -591,7 +603,8 @@ void asws_studyColumns(const aswsStudy* s, aswsColumns* out) {
     snprintf(c->path, sizeof(c->path), "%s", o[i].path);
     c->type = o[i].type;
     c->rank = shapeOf(s, &o[i], 1, dims);
-    for (int k = 1; k < c->rank; k++) c->inner[k - 1] = (int64_t)dims[k];
+    for (int k = 1; k < c->rank; k++)
+      c->inner[k - 1] = (int64_t)dims[k];
   }
   asws_columnsIndex(out);
 }
@@ -612,19 +625,18 @@ int asws_h5ReadColumn(hid_t f, const aswsColumn* c, int64_t count, void* out, co
   int rc = -1;
   hid_t sp = H5Dget_space(d), ft = H5Dget_type(d);
   hsize_t dims[kMaxRank];
-  const int rank = sp >= 0 && H5Sget_simple_extent_type(sp) == H5S_SIMPLE
-                       ? H5Sget_simple_extent_ndims(sp)
-                       : -1;
+  const int rank =
+      sp >= 0 && H5Sget_simple_extent_type(sp) == H5S_SIMPLE ? H5Sget_simple_extent_ndims(sp) : -1;
   bool shape = rank == c->rank && rank >= 1 && rank <= kMaxRank &&
                H5Sget_simple_extent_dims(sp, dims, NULL) == rank && dims[0] == (hsize_t)count;
-  for (int k = 1; shape && k < rank; k++) shape = dims[k] == (hsize_t)c->inner[k - 1];
+  for (int k = 1; shape && k < rank; k++)
+    shape = dims[k] == (hsize_t)c->inner[k - 1];
   if (!shape) {
     snprintf(msg, cap, "'%s': %s has another shape than the run's (expected %lld cases)", name,
              c->path, (long long)count);
   } else if (ft < 0 || H5Tequal(ft, fileType(c->type)) <= 0) {
     snprintf(msg, cap, "'%s': %s is not of type %s", name, c->path, asws_typeName(c->type));
-  } else if (count > 0 &&
-             H5Dread(d, memType(c->type), H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0) {
+  } else if (count > 0 && H5Dread(d, memType(c->type), H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0) {
     h5Error(msg, cap, "cannot read a dataset of", name);
   } else {
     rc = 0;
@@ -664,7 +676,8 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
   int rc = -1;
   char fmt[32], sha[80] = "", tsha[80] = "";
   asws_h5ReadAttrStr(f, "format_name", fmt, sizeof(fmt));
-  const int64_t ix = asws_h5ReadAttrI64(f, "shard_index", -1), f0 = asws_h5ReadAttrI64(f, "first_case", -1);
+  const int64_t ix = asws_h5ReadAttrI64(f, "shard_index", -1),
+                f0 = asws_h5ReadAttrI64(f, "first_case", -1);
   const int64_t n = asws_h5ReadAttrI64(f, "n_cases", -1);
   info->complete = asws_h5ReadAttrI64(f, "complete", 0) == 1;
   asws_h5ReadAttrStr(f, "study_canonical_sha256", sha, sizeof(sha));
@@ -676,8 +689,8 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
   } else if (ix != index || f0 != first || n != count) {
     snprintf(msg, cap,
              "'%s' holds shard %lld, cases %lld..+%lld; expected shard %lld, cases %lld..+%lld",
-             path, (long long)ix, (long long)f0, (long long)n, (long long)index,
-             (long long)first, (long long)count);
+             path, (long long)ix, (long long)f0, (long long)n, (long long)index, (long long)first,
+             (long long)count);
   } else if (canon &&
              (sha[0] ? strcmp(sha, canon) != 0 : !text_sha || strcmp(tsha, text_sha) != 0)) {
     snprintf(msg, cap, "'%s' belongs to another study (study sha256 %.12s...)", path,
@@ -698,15 +711,16 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
       hsize_t dims[kMaxRank];
       bool ok = sp >= 0 && H5Sget_simple_extent_type(sp) == H5S_SIMPLE &&
                 H5Sget_simple_extent_ndims(sp) == c->rank &&
-                H5Sget_simple_extent_dims(sp, dims, NULL) == c->rank &&
-                dims[0] == (hsize_t)count && ft >= 0 && H5Tequal(ft, fileType(c->type)) > 0;
-      for (int k = 1; ok && k < c->rank; k++) ok = dims[k] == (hsize_t)c->inner[k - 1];
+                H5Sget_simple_extent_dims(sp, dims, NULL) == c->rank && dims[0] == (hsize_t)count &&
+                ft >= 0 && H5Tequal(ft, fileType(c->type)) > 0;
+      for (int k = 1; ok && k < c->rank; k++)
+        ok = dims[k] == (hsize_t)c->inner[k - 1];
       if (ft >= 0) H5Tclose(ft);
       if (sp >= 0) H5Sclose(sp);
       if (d >= 0) H5Dclose(d);
       if (!ok) {
-        snprintf(msg, cap, "'%s': %s is missing or has another type or shape than the run's",
-                 path, c->path);
+        snprintf(msg, cap, "'%s': %s is missing or has another type or shape than the run's", path,
+                 c->path);
         rc = -1;
       }
     }
@@ -719,7 +733,8 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
       snprintf(msg, cap, "out of memory checking '%s'", path);
       rc = -1;
     }
-    for (int64_t c = 0; crc && c < count; c++) crc[c] = crc32(0L, Z_NULL, 0);
+    for (int64_t c = 0; crc && c < count; c++)
+      crc[c] = crc32(0L, Z_NULL, 0);
     // Filled from the CRC-32 column, which every column set has (asws_columnsIndex); zeroed so
     // that no path compares unread memory.
     uint32_t* want = level >= ASWS_CHECK_CRC && rc == 0 ? calloc((size_t)count, 4) : NULL;
@@ -743,14 +758,16 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
       rc = asws_h5ReadColumn(f, cl, count, col, path, msg, cap);
       if (rc != 0) break;
       if (i == cols->ifilt) {
-        for (int64_t c = 0; c < count; c++) info->filtered += col[c] != 0;
+        for (int64_t c = 0; c < count; c++)
+          info->filtered += col[c] != 0;
       }
       if (level < ASWS_CHECK_CRC) continue;
       if (i == cols->icrc) {
         memcpy(want, col, 4 * (size_t)count);
         continue;
       }
-      for (int64_t c = 0; c < count; c++) crc[c] = crc32(crc[c], col + (size_t)c * b, (uInt)b);
+      for (int64_t c = 0; c < count; c++)
+        crc[c] = crc32(crc[c], col + (size_t)c * b, (uInt)b);
     }
     for (int64_t c = 0; rc == 0 && want && c < count; c++) {
       if (st[c] != ASWS_CASE_NOT_RUN && (uint32_t)crc[c] != want[c]) {
@@ -767,9 +784,8 @@ int asws_h5CheckShard(const char* path, const aswsColumns* cols, int64_t index, 
   return rc;
 }
 
-int asws_h5ReadShard(const aswsStudy* s, const aswsRecord* layout, const char* path,
-                     int64_t index, int64_t first, int count, unsigned char* recs, char* msg,
-                     size_t cap) {
+int asws_h5ReadShard(const aswsStudy* s, const aswsRecord* layout, const char* path, int64_t index,
+                     int64_t first, int count, unsigned char* recs, char* msg, size_t cap) {
   aswsColumns cols;
   asws_studyColumns(s, &cols);
   aswsShardInfo info;
@@ -902,10 +918,12 @@ static int writeProvenance(hid_t f, const aswsStudy* s, const aswsProv* p) {
   bad |= asws_h5AttrI64(f, "shard_cases", p->shard_cases);
   bad |= asws_h5AttrI64(f, "n_shards", p->nshards);
   bad |= asws_h5AttrStr(f, "envelope", envn[s->envelope]);
-  bad |= asws_h5AttrStr(f, "dimension_order",
-                 "C order (row-major), the case dimension first; MATLAB shows the dimensions "
-                 "reversed");
-  bad |= asws_h5AttrStr(f, "units_note", "lengths mm, angles deg, forces N, moments N*m (docs/hdf5.md)");
+  bad |=
+      asws_h5AttrStr(f, "dimension_order",
+                     "C order (row-major), the case dimension first; MATLAB shows the dimensions "
+                     "reversed");
+  bad |= asws_h5AttrStr(f, "units_note",
+                        "lengths mm, angles deg, forces N, moments N*m (docs/hdf5.md)");
 
   // The study verbatim.
   makeGroups(f, "/study/spec_yaml");
@@ -941,18 +959,22 @@ static int writeProvenance(hid_t f, const aswsStudy* s, const aswsProv* p) {
 static int writeTables(hid_t f, const aswsStudy* s) {
   int bad = 0;
   const char* mus[ASW_MAXMUS];
-  for (int i = 0; i < s->nmus; i++) mus[i] = s->muscle_names[i];
+  for (int i = 0; i < s->nmus; i++)
+    mus[i] = s->muscle_names[i];
   bad |= scaleStrings(f, "/muscle", mus, (hsize_t)s->nmus, "muscle names (model order)");
   const char* jn[ASW_NJOINT];
-  for (int i = 0; i < ASW_NJOINT; i++) jn[i] = asw_jointName(i);
+  for (int i = 0; i < ASW_NJOINT; i++)
+    jn[i] = asw_jointName(i);
   bad |= scaleStrings(f, "/joint", jn, ASW_NJOINT,
                       "reaction sites: shoulder O, ulnar joint B, radial head A, guide C, wrist "
                       "D, knob");
   const char* fs[ASW_FRAME_NOT_RUN + 1];
-  for (int i = 0; i <= ASW_FRAME_NOT_RUN; i++) fs[i] = asw_frameStatusName((aswFrameStatus)i);
+  for (int i = 0; i <= ASW_FRAME_NOT_RUN; i++)
+    fs[i] = asw_frameStatusName((aswFrameStatus)i);
   bad |= scaleStrings(f, "/frame_status", fs, ASW_FRAME_NOT_RUN + 1, "frame status names");
   const char* cs[ASWS_NCASE_STATUS];
-  for (int i = 0; i < ASWS_NCASE_STATUS; i++) cs[i] = asws_caseStatusName(i);
+  for (int i = 0; i < ASWS_NCASE_STATUS; i++)
+    cs[i] = asws_caseStatusName(i);
   bad |= writeStrings(f, "/case_status", cs, ASWS_NCASE_STATUS,
                       "case status names, indexed by /cases/status");
   const char* an[ASW_NANGLE] = {"alpha1", "alpha2", "alpha3", "alpha4", "alpha5",
@@ -968,7 +990,8 @@ static int writeTables(hid_t f, const aswsStudy* s) {
                       "case parameters (each a dataset /cases/<name>)");
   bad |= writeStrings(f, "/parameter_units", pu, ASWS_NPARAM, "units of /parameter");
   uint8_t swept[ASWS_NPARAM];
-  for (int i = 0; i < ASWS_NPARAM; i++) swept[i] = s->swept[i] >= 0;
+  for (int i = 0; i < ASWS_NPARAM; i++)
+    swept[i] = s->swept[i] >= 0;
   hsize_t np = ASWS_NPARAM;
   bad |= writeNumbers(f, "/parameter_swept", H5T_STD_U8LE, H5T_NATIVE_UINT8, 1, &np, swept, "1",
                       "1 if the study sweeps the parameter, 0 if it is fixed");
@@ -992,23 +1015,29 @@ static int writeTables(hid_t f, const aswsStudy* s) {
   bad |= writeStrings(f, "/subjects/model", sm, (hsize_t)S, "model of each subject profile");
   bad |= writeStrings(f, "/subjects/side", ss, (hsize_t)S, "steering arm");
   hsize_t d1 = (hsize_t)S, d2[2] = {(hsize_t)S, (hsize_t)M}, d3[2] = {(hsize_t)S, ASW_NANGLE};
-  for (int i = 0; i < S; i++) buf[i] = s->subjects[i].model.stature;
-  bad |= writeNumbers(f, "/subjects/stature_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &d1, buf,
-                      "m", "stature of the subject the model is scaled to");
-  for (int i = 0; i < S; i++) buf[i] = s->subjects[i].model.body_mass;
+  for (int i = 0; i < S; i++)
+    buf[i] = s->subjects[i].model.stature;
+  bad |= writeNumbers(f, "/subjects/stature_m", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &d1, buf, "m",
+                      "stature of the subject the model is scaled to");
+  for (int i = 0; i < S; i++)
+    buf[i] = s->subjects[i].model.body_mass;
   bad |= writeNumbers(f, "/subjects/body_mass_kg", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &d1, buf,
                       "kg", "body mass of the subject the model is scaled to");
-  for (int i = 0; i < S; i++) buf[i] = s->subjects[i].strength_sd;
-  bad |= writeNumbers(f, "/subjects/strength_sd", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &d1, buf,
-                      "1", "relative SD of the profile's strength (the margin at mean - 1 SD "
-                      "scales every muscle force by 1 - sd)");
+  for (int i = 0; i < S; i++)
+    buf[i] = s->subjects[i].strength_sd;
+  bad |=
+      writeNumbers(f, "/subjects/strength_sd", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &d1, buf, "1",
+                   "relative SD of the profile's strength (the margin at mean - 1 SD "
+                   "scales every muscle force by 1 - sd)");
   if (M > 0) {
     for (int i = 0; i < S; i++)
-      for (int k = 0; k < M; k++) buf[i * M + k] = s->subjects[i].strength[k];
+      for (int k = 0; k < M; k++)
+        buf[i * M + k] = s->subjects[i].strength[k];
     bad |= writeNumbers(f, "/subjects/strength_factor", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2, d2,
                         buf, "1", "factor on each muscle's peak force F0");
     for (int i = 0; i < S; i++)
-      for (int k = 0; k < M; k++) buf[i * M + k] = s->subjects[i].model.mus[k].F0;
+      for (int k = 0; k < M; k++)
+        buf[i * M + k] = s->subjects[i].model.mus[k].F0;
     bad |= writeNumbers(f, "/subjects/F0_N", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2, d2, buf, "N",
                         "peak isometric force of each muscle (after scaling and strength)");
   }
@@ -1023,7 +1052,8 @@ static int writeTables(hid_t f, const aswsStudy* s) {
   bad |= writeNumbers(f, "/subjects/alpha_max_deg", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2, d3, buf,
                       "deg", "upper joint limits (Table 1, with the profile's overrides)");
   for (int i = 0; i < S; i++)
-    for (int k = 0; k < ASW_NANGLE; k++) buf[i * ASW_NANGLE + k] = s->subjects[i].model.weight[k];
+    for (int k = 0; k < ASW_NANGLE; k++)
+      buf[i * ASW_NANGLE + k] = s->subjects[i].model.weight[k];
   bad |= writeNumbers(f, "/subjects/weight", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 2, d3, buf, "1",
                       "weights of Eq. 1");
   free(buf);
@@ -1047,7 +1077,8 @@ static int writeTables(hid_t f, const aswsStudy* s) {
   if (s->envelope == ASWS_ENV_BINNED) {
     double* c = malloc(sizeof(double) * (size_t)s->nbins);
     if (!c) return -1;
-    for (int b = 0; b < s->nbins; b++) c[b] = s->bin_from + (b + 0.5) * s->bin_step;
+    for (int b = 0; b < s->nbins; b++)
+      c[b] = s->bin_from + (b + 0.5) * s->bin_step;
     hsize_t nb = (hsize_t)s->nbins;
     bad |= writeNumbers(f, "/theta_bin_deg", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &nb, c, "deg",
                         "centre of each steering-angle bin of the binned envelopes");
@@ -1058,7 +1089,8 @@ static int writeTables(hid_t f, const aswsStudy* s) {
   } else if (s->envelope == ASWS_ENV_FRAMES) {
     int32_t* c = malloc(sizeof(int32_t) * (size_t)s->fmax);
     if (!c) return -1;
-    for (int i = 0; i < s->fmax; i++) c[i] = i;
+    for (int i = 0; i < s->fmax; i++)
+      c[i] = i;
     hsize_t nf = (hsize_t)s->fmax;
     bad |= writeNumbers(f, "/frame", H5T_STD_I32LE, H5T_NATIVE_INT32, 1, &nf, c, "1",
                         "frame index (time = frame / rate_hz from the start of the turn)");
@@ -1093,7 +1125,8 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
       shapeOf(s, o, (hsize_t)cnt, sdims);
       hid_t src = H5Screate_simple(rank, sdims, NULL);
       start[0] = (hsize_t)first;
-      for (int k = 0; k < rank; k++) count[k] = sdims[k];
+      for (int k = 0; k < rank; k++)
+        count[k] = sdims[k];
       H5Sselect_hyperslab(sp, H5S_SELECT_SET, start, NULL, count, NULL);
       char name[64];
       asws_shardName(name, sizeof(name), sh);
@@ -1117,16 +1150,18 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
   asws_h5AttrStr(d, "long_name", o->long_name);
   if (strcmp(o->path, "/cases/status") == 0) {
     uint8_t fv[ASWS_NCASE_STATUS];
-    for (int i = 0; i < ASWS_NCASE_STATUS; i++) fv[i] = (uint8_t)i;
+    for (int i = 0; i < ASWS_NCASE_STATUS; i++)
+      fv[i] = (uint8_t)i;
     hsize_t n = ASWS_NCASE_STATUS;
     hid_t asp = H5Screate_simple(1, &n, NULL);
     hid_t a = H5Acreate2(d, "flag_values", H5T_STD_U8LE, asp, H5P_DEFAULT, H5P_DEFAULT);
     H5Awrite(a, H5T_NATIVE_UINT8, fv);
     H5Aclose(a);
     H5Sclose(asp);
-    asws_h5AttrStr(d, "flag_meanings",
-            "not_run ok joint_limit_exceeded over_capacity knob_out_of_reach did_not_converge "
-            "error");
+    asws_h5AttrStr(
+        d, "flag_meanings",
+        "not_run ok joint_limit_exceeded over_capacity knob_out_of_reach did_not_converge "
+        "error");
   }
   int rc = 0;
   if (pack) {
@@ -1136,7 +1171,8 @@ static int writeCaseDataset(hid_t f, const aswsStudy* s, const aswsOutput* o, co
     snprintf(col.path, sizeof(col.path), "%s", src_path);
     col.type = o->type;
     col.rank = rank;
-    for (int k = 1; k < rank; k++) col.inner[k - 1] = (int64_t)dims[k];
+    for (int k = 1; k < rank; k++)
+      col.inner[k - 1] = (int64_t)dims[k];
     unsigned char* buf = malloc((size_t)K * asws_columnBytes(&col) + 1);
     if (!buf) rc = -1;
     for (int64_t i = 0; rc == 0 && i < sl->n; i++) {
@@ -1204,8 +1240,7 @@ static void attachCaseScales(hid_t f, const aswsStudy* s) {
 }
 
 int asws_h5BuildResults(const aswsStudy* s, const char* dir, const aswsProv* prov,
-                        const aswsShardList* shards, const char* pack_path, char* msg,
-                        size_t cap) {
+                        const aswsShardList* shards, const char* pack_path, char* msg, size_t cap) {
   char path[2100], tmp[2200];
   if (pack_path) {
     snprintf(path, sizeof(path), "%s", pack_path);
@@ -1222,7 +1257,8 @@ int asws_h5BuildResults(const aswsStudy* s, const char* dir, const aswsProv* pro
   int rc = writeProvenance(f, s, prov);
   if (rc == 0) rc = writeTables(f, s);
   if (rc != 0) h5Error(msg, cap, "cannot write", tmp);
-  if (rc == 0 && pack_path) rc = asws_h5AttrStr(f, "packed", "self-contained copy of the run directory's results");
+  if (rc == 0 && pack_path)
+    rc = asws_h5AttrStr(f, "packed", "self-contained copy of the run directory's results");
   if (rc == 0 && pack_path) rc = asws_h5AttrStr(f, "partial", prov->partial ? prov->partial : "");
   if (rc == 0 && pack_path) rc = asws_h5AttrStr(f, "packed_utc", prov->packed_utc);
   // The case axis: a dataset of its own, mapped like the others.
@@ -1232,12 +1268,12 @@ int asws_h5BuildResults(const aswsStudy* s, const char* dir, const aswsProv* pro
   caseo.path = "/case";
   caseo.long_name = "case index (dimension scale)";
   if (rc == 0) {
-    rc = writeCaseDataset(f, s, &caseo, "/cases/case_id", dir, prov->shard_cases, shards,
-                          pack_path, msg, cap);
+    rc = writeCaseDataset(f, s, &caseo, "/cases/case_id", dir, prov->shard_cases, shards, pack_path,
+                          msg, cap);
   }
   for (int i = 0; rc == 0 && i < n; i++) {
-    rc = writeCaseDataset(f, s, &o[i], o[i].path, dir, prov->shard_cases, shards, pack_path,
-                          msg, cap);
+    rc = writeCaseDataset(f, s, &o[i], o[i].path, dir, prov->shard_cases, shards, pack_path, msg,
+                          cap);
   }
   if (rc == 0) attachCaseScales(f, s);
   if (H5Fclose(f) < 0 && rc == 0) {

@@ -14,12 +14,12 @@ typedef struct aswsProv_ {
   int64_t shard_cases, nshards;
   int64_t done, failed;
   int threads;
-  const char* state;         // "running", "interrupted", "complete"
+  const char* state;  // "running", "interrupted", "complete"
   const char* command_line;
   char started_utc[32], finished_utc[32];
-  const char* sessions;      // session lines (JSON), '\n'-separated; may be NULL
-  const char* partial;       // packed: "" or what is missing from a partial copy
-  char packed_utc[32];       // packed: when the copy was made (finished_utc: the run's end)
+  const char* sessions;  // session lines (JSON), '\n'-separated; may be NULL
+  const char* partial;   // packed: "" or what is missing from a partial copy
+  char packed_utc[32];   // packed: when the copy was made (finished_utc: the run's end)
 } aswsProv;
 
 // Silence HDF5's own error printing (messages come from h5_lastError).
@@ -36,8 +36,8 @@ typedef struct aswsPackedChunk_ {
 } aswsPackedChunk;
 
 typedef struct aswsPacked_ {
-  int count;                // cases of the shard it was made for
-  unsigned char* buf;       // the compressed chunks
+  int count;           // cases of the shard it was made for
+  unsigned char* buf;  // the compressed chunks
   aswsPackedChunk* chunk;
   int nchunk;
 } aswsPacked;
@@ -51,23 +51,22 @@ void asws_h5PackFree(aswsPacked* pk);
 // Bytes a shard of shard_cases cases stores per case, from count sampled records: datasets
 // stored compact count raw, the others as the writer shuffles and deflates them. Writes
 // nothing (armsweep check's disk estimate).
-double asws_h5StoredBytesPerCase(const aswsStudy* s, const aswsRecord* layout,
-                                 int64_t shard_cases, int count, const unsigned char* recs);
+double asws_h5StoredBytesPerCase(const aswsStudy* s, const aswsRecord* layout, int64_t shard_cases,
+                                 int count, const unsigned char* recs);
 
 // Write shard `shard` (cases first .. first+count-1, records recs[count]) into
 // dir/shards/shard_NNNNNN.h5: written to a .tmp name, fsynced, renamed, directory fsynced.
 // complete = every case of the shard has a status. pk (nullable): the chunks of its filtered
 // datasets, packed from these very records. Returns 0 or fills msg and returns -1.
-int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* dir,
-                      int64_t shard, int64_t first, int count, const unsigned char* recs,
-                      int complete, const aswsPacked* pk, char* msg, size_t cap);
+int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* dir, int64_t shard,
+                      int64_t first, int count, const unsigned char* recs, int complete,
+                      const aswsPacked* pk, char* msg, size_t cap);
 
 // Read a published shard back into recs[count] (records laid out by `layout`), after
 // asws_h5CheckShard has checked it against the study's columns (attributes, types, shapes):
 // every read is bounded by what the study expects. Returns 0, or -1 (msg names the shard).
-int asws_h5ReadShard(const aswsStudy* s, const aswsRecord* layout, const char* path,
-                     int64_t index, int64_t first, int count, unsigned char* recs, char* msg,
-                     size_t cap);
+int asws_h5ReadShard(const aswsStudy* s, const aswsRecord* layout, const char* path, int64_t index,
+                     int64_t first, int count, unsigned char* recs, char* msg, size_t cap);
 
 //------------------------------------------------------------------------------------------------
 // Columns: the per-case datasets of a run as manifest.json records them ("outputs",
@@ -100,11 +99,11 @@ int asws_columnsIndex(aswsColumns* cols);
 
 // What asws_h5CheckShard found in a shard.
 typedef struct aswsShardInfo_ {
-  int complete;                             // the shard's `complete` attribute
-  int64_t status[ASWS_NCASE_STATUS];        // cases per status (level >= STATUS)
-  int64_t filtered;                         // cases filtered by the reach envelope (idem)
-  int64_t crc_bad;                          // cases with a status whose CRC-32 is wrong (CRC)
-  int64_t first_crc_bad;                    // the first of them (-1: none)
+  int complete;                       // the shard's `complete` attribute
+  int64_t status[ASWS_NCASE_STATUS];  // cases per status (level >= STATUS)
+  int64_t filtered;                   // cases filtered by the reach envelope (idem)
+  int64_t crc_bad;                    // cases with a status whose CRC-32 is wrong (CRC)
+  int64_t first_crc_bad;              // the first of them (-1: none)
 } aswsShardInfo;
 
 enum { ASWS_CHECK_SHAPES = 0, ASWS_CHECK_STATUS = 1, ASWS_CHECK_CRC = 2 };
@@ -143,8 +142,7 @@ typedef struct aswsShardList_ {
 // pack_path, one self-contained file holding the data of the listed shards (which the caller
 // has verified). Returns 0, or -1 with msg.
 int asws_h5BuildResults(const aswsStudy* s, const char* dir, const aswsProv* prov,
-                        const aswsShardList* shards, const char* pack_path, char* msg,
-                        size_t cap);
+                        const aswsShardList* shards, const char* pack_path, char* msg, size_t cap);
 
 // Shard file name (relative to the run directory).
 void asws_shardName(char* buf, size_t cap, int64_t shard);

@@ -6,20 +6,31 @@
 // allocated per case or per frame); the writer copies records into shard buffers and stores
 // them; the results index maps them.
 #include <math.h>
-#include <string.h>
 #include <stdlib.h>
+#include <string.h>
 #include <zlib.h>
 
 #include "h5io.h"
 #include "study.h"
 
 static const aswsOutput kOutputs[ASWS_NOUTPUT] = {
-#define OUT_ROW_(id_, path_, type_, dims_, when_, units_, desc_)                       \
-  {.path = (path_), .type = (type_), .dims = (dims_), .units = (units_),              \
-   .long_name = (desc_), .param = -1, .when = (when_), .id = ASWS_OUT_##id_},
+#define OUT_ROW_(id_, path_, type_, dims_, when_, units_, desc_) \
+  {.path = (path_),                                              \
+   .type = (type_),                                              \
+   .dims = (dims_),                                              \
+   .units = (units_),                                            \
+   .long_name = (desc_),                                         \
+   .param = -1,                                                  \
+   .when = (when_),                                              \
+   .id = ASWS_OUT_##id_},
 #define OUT_PARAM_ROW_(id_, name_, key_, sec_, unit_, lo_, hi_, desc_, plain_, punit_, dec_) \
-  {.path = "/cases/" name_, .type = ASWS_F64, .dims = ASWS_D_NONE, .units = (unit_),      \
-   .long_name = (desc_), .param = ASWS_P_##id_, .when = ASWS_WHEN_ALWAYS,                 \
+  {.path = "/cases/" name_,                                                                  \
+   .type = ASWS_F64,                                                                         \
+   .dims = ASWS_D_NONE,                                                                      \
+   .units = (unit_),                                                                         \
+   .long_name = (desc_),                                                                     \
+   .param = ASWS_P_##id_,                                                                    \
+   .when = ASWS_WHEN_ALWAYS,                                                                 \
    .id = ASWS_OUT_P_##id_},
     ASWS_OUTPUT_LIST(OUT_ROW_, OUT_PARAM_ROW_)
 #undef OUT_ROW_
@@ -62,7 +73,8 @@ int asws_outputs(const aswsStudy* s, const aswsOutput** out) {
   // up to the first conditional one.
   *out = kOutputs;
   int n = 0;
-  while (n < ASWS_NOUTPUT && kOutputs[n].when == ASWS_WHEN_ALWAYS) n++;
+  while (n < ASWS_NOUTPUT && kOutputs[n].when == ASWS_WHEN_ALWAYS)
+    n++;
   return n;
 }
 
@@ -155,10 +167,12 @@ void asws_recordClear(const aswsStudy* s, aswsRecord* r, unsigned char* rec) {
     unsigned char* p = rec + r->off[i];
     switch (o[i].type) {
       case ASWS_F64:
-        for (size_t j = 0; j < k; j++) ((double*)(void*)p)[j] = (double)NAN;
+        for (size_t j = 0; j < k; j++)
+          ((double*)(void*)p)[j] = (double)NAN;
         break;
       case ASWS_F32:
-        for (size_t j = 0; j < k; j++) ((float*)(void*)p)[j] = NAN;
+        for (size_t j = 0; j < k; j++)
+          ((float*)(void*)p)[j] = NAN;
         break;
       default:
         memset(p, 0, k * asws_typeSize(o[i].type));
@@ -169,4 +183,3 @@ void asws_recordClear(const aswsStudy* s, aswsRecord* r, unsigned char* rec) {
   *(int32_t*)(void*)(rec + r->off[asws_outputPos(s, ASWS_OUT_SUBJECT)]) = -1;
   *(int32_t*)(void*)(rec + r->off[asws_outputPos(s, ASWS_OUT_STATUS_FRAME)]) = -1;
 }
-

@@ -18,6 +18,7 @@
 //   0    0
 static const double kGrade[] = {0, 1, 2, 3, 3.5, 4, 4.5, 5};
 static const double kFraction[] = {0, 0, 0.024, 0.048, 0.30, 0.52, 0.79, 1};
+
 enum { kNGrade = 8 };
 
 double asws_gradeFraction(double g) {
@@ -53,7 +54,8 @@ void asws_isncsciFactors(const aswModel* m, const double grades[ASWS_NKEY], doub
                          double* factor) {
   double frac[ASW_NROOT];
   frac[ASW_ROOT_C3] = frac[ASW_ROOT_C4] = 1;  // above every cervical level with a key muscle
-  for (int k = 0; k < ASWS_NKEY; k++) frac[ASW_ROOT_C5 + k] = asws_gradeFraction(grades[k]);
+  for (int k = 0; k < ASWS_NKEY; k++)
+    frac[ASW_ROOT_C5 + k] = asws_gradeFraction(grades[k]);
   for (int i = 0; i < m->nmus; i++) {
     double share = 0, f = 0;
     for (int r = 0; r < ASW_NROOT; r++) {

@@ -61,8 +61,7 @@ aswStatus asws_replayOpen(aswsReplay* r, const char* dir, int64_t idx, const cha
   if (rd != 0) {
     free(recs);
     asws_replayClose(r);
-    return asw_setError(err, recs ? ASW_ERR_IO : ASW_ERR_NOMEM, "%s",
-                        recs ? msg : "out of memory");
+    return asw_setError(err, recs ? ASW_ERR_IO : ASW_ERR_NOMEM, "%s", recs ? msg : "out of memory");
   }
   memcpy(r->stored.buf, recs + (size_t)(idx - sh * K) * r->stored.bytes, r->stored.bytes);
   free(recs);
@@ -81,6 +80,7 @@ aswStatus asws_replayOpen(aswsReplay* r, const char* dir, int64_t idx, const cha
 // The value of element k of output o in a record, as a double (for the size of a difference).
 static double valueAt(const aswsOutput* o, const unsigned char* at, size_t k) {
   const size_t w = asws_typeSize(o->type);
+
   union {
     double f64;
     float f32;
@@ -89,14 +89,21 @@ static double valueAt(const aswsOutput* o, const unsigned char* at, size_t k) {
     uint32_t u32;
     uint8_t u8;
   } v;
+
   memcpy(&v, at + w * k, w);
   switch (o->type) {
-    case ASWS_F64: return v.f64;
-    case ASWS_F32: return (double)v.f32;
-    case ASWS_I64: return (double)v.i64;
-    case ASWS_I32: return (double)v.i32;
-    case ASWS_U32: return (double)v.u32;
-    case ASWS_U8: return (double)v.u8;
+    case ASWS_F64:
+      return v.f64;
+    case ASWS_F32:
+      return (double)v.f32;
+    case ASWS_I64:
+      return (double)v.i64;
+    case ASWS_I32:
+      return (double)v.i32;
+    case ASWS_U32:
+      return (double)v.u32;
+    case ASWS_U8:
+      return (double)v.u8;
   }
   return 0;
 }

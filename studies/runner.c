@@ -20,10 +20,10 @@
 //    (CRC checked) are kept and merged into the new shard; .tmp files are deleted, never trusted.
 //    Start-up costs follow the work: the files present and the shards of this session's cases.
 #include <cjson/cJSON.h>
-#include <hdf5.h>
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <hdf5.h>
 #include <math.h>
 #include <omp.h>
 #include <pthread.h>
@@ -37,8 +37,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "h5io.h"
 #include "armsweep_io.h"
+#include "h5io.h"
 #include "screen.h"
 #include "study.h"
 #include "verify.h"
@@ -103,11 +103,11 @@ static const char* jstr(const cJSON* j, const char* key) {
 
 typedef struct Shard_ {
   int64_t index, first;
-  int count;          // cases in the shard
-  int expect, got;    // cases to compute in this session, computed so far
-  int has_old;        // a partial shard on disk holds some of its cases
+  int count;        // cases in the shard
+  int expect, got;  // cases to compute in this session, computed so far
+  int has_old;      // a partial shard on disk holds some of its cases
   unsigned char* recs;
-  aswsPacked pk;      // its compressed chunks, when packed (by the worker that completed it)
+  aswsPacked pk;  // its compressed chunks, when packed (by the worker that completed it)
   int packed;
   struct Shard_* next;
 } Shard;
@@ -130,7 +130,7 @@ typedef struct Run_ {
   int64_t npend;
   Partial* partial;
   int npartial;
-  int64_t todo;   // cases to compute in this session
+  int64_t todo;  // cases to compute in this session
   // Shards on disk that results.h5 maps (complete or partial, verified or written by this
   // session; the writer thread adds to it while cases run, unsorted, possibly repeated).
   int64_t* have;
@@ -143,14 +143,14 @@ typedef struct Run_ {
   Shard* pool;       // free buffers
   int nbuf, maxbuf;  // buffers in use (open + ready + being written)
   int workers_done;
-  int abort;         // the writer failed: stop
+  int abort;  // the writer failed: stop
   int64_t computed, frames;
   int64_t count[ASWS_NCASE_STATUS];  // statuses of every case done (before and now)
   int64_t filtered;                  // of those, cases filtered by the reach envelope
   int ifilt;                         // output index of /cases/reach_filtered (-1: none)
   int64_t published;                 // cases in written shards (this session)
-  double write_s;      // elapsed time in writeShard [s]
-  double write_cpu_s;  // the writer thread's CPU time in writeShard [s]
+  double write_s;                    // elapsed time in writeShard [s]
+  double write_cpu_s;                // the writer thread's CPU time in writeShard [s]
   char err[1024];
   // Progress.
   double t0, last_print, last_status;
@@ -171,8 +171,10 @@ static const Partial* findPartial(const Run* r, int64_t shard) {
   while (lo <= hi) {
     int mid = (lo + hi) / 2;
     if (r->partial[mid].shard == shard) return &r->partial[mid];
-    if (r->partial[mid].shard < shard) lo = mid + 1;
-    else hi = mid - 1;
+    if (r->partial[mid].shard < shard)
+      lo = mid + 1;
+    else
+      hi = mid - 1;
   }
   return NULL;
 }
@@ -223,7 +225,8 @@ static void fmtDuration(char* buf, size_t cap, double s) {
 
 static int64_t doneTotal(const Run* r) {
   int64_t d = 0;
-  for (int i = 1; i < ASWS_NCASE_STATUS; i++) d += r->count[i];
+  for (int i = 1; i < ASWS_NCASE_STATUS; i++)
+    d += r->count[i];
   return d;
 }
 
@@ -283,7 +286,8 @@ static void progress(Run* r, int final) {
     r->last_print = t;
     int w = 30, fill = (int)(w * pct / 100);
     char bar[64];
-    for (int i = 0; i < w; i++) bar[i] = i < fill ? '#' : '.';
+    for (int i = 0; i < w; i++)
+      bar[i] = i < fill ? '#' : '.';
     bar[w] = '\0';
     fprintf(stderr, "\r[%s] %5.1f%% %lld/%lld cases %7.1f c/s ETA %s", bar, pct, (long long)done,
             (long long)total, rate, etas);
@@ -351,13 +355,14 @@ static int writeShard(Run* r, Shard* sh, int* complete_out) {
     char path[2200], name[64], msg[600] = "";
     asws_shardName(name, sizeof(name), sh->index);
     snprintf(path, sizeof(path), "%s/%s", r->dir, name);
-    if (old && asws_h5ReadShard(r->s, &r->layout, path, sh->index, sh->first, sh->count, old,
-                                msg, sizeof(msg)) == 0) {
+    if (old && asws_h5ReadShard(r->s, &r->layout, path, sh->index, sh->first, sh->count, old, msg,
+                                sizeof(msg)) == 0) {
       for (int i = 0; i < sh->count; i++) {
         unsigned char* nrow = sh->recs + (size_t)i * B;
         const unsigned char* orow = old + (size_t)i * B;
         if (nrow[r->layout.off[ist]] != 0 || orow[r->layout.off[ist]] == 0) continue;
-        uint32_t crc = *(const uint32_t*)(orow + r->layout.off[asws_outputIndex(r->s, "/cases/crc32")]);
+        uint32_t crc =
+            *(const uint32_t*)(orow + r->layout.off[asws_outputIndex(r->s, "/cases/crc32")]);
         if (asws_recordCrc(r->s, &r->layout, orow) == crc) memcpy(nrow, orow, B);
       }
     }
@@ -555,7 +560,8 @@ static void deliver(Run* r, int64_t shard, int64_t c, const aswsRecord* rec, int
     }
     // Append to ready (FIFO keeps shards in order).
     Shard** tail = &r->ready;
-    while (*tail) tail = &(*tail)->next;
+    while (*tail)
+      tail = &(*tail)->next;
     *tail = sh;
     pthread_cond_signal(&r->cv_writer);
   }
@@ -751,7 +757,8 @@ static int takeShard(Run* r, aswsShardState* st, int* pending, aswsRunReport* re
   }
   switch (st->state) {
     case ASWS_SH_COMPLETE:
-      for (int i = 0; i < ASWS_NCASE_STATUS; i++) r->count[i] += i ? st->pub.status[i] : 0;
+      for (int i = 0; i < ASWS_NCASE_STATUS; i++)
+        r->count[i] += i ? st->pub.status[i] : 0;
       r->filtered += st->pub.filtered;
       *pending = 0;
       return haveShard(r, st->index) == 0 ? 0 : fail(rep, 4, "out of memory");
@@ -766,8 +773,7 @@ static int takeShard(Run* r, aswsShardState* st, int* pending, aswsRunReport* re
       char bad[2300];
       snprintf(bad, sizeof(bad), "%s.bad", path);
       rename(path, bad);
-      fprintf(stderr, "armsweep: %s: %s: recomputing its cases (kept as %s)\n", name, st->why,
-              bad);
+      fprintf(stderr, "armsweep: %s: %s: recomputing its cases (kept as %s)\n", name, st->why, bad);
       return 0;
     }
   }
@@ -800,7 +806,8 @@ static int scanShards(Run* r, aswsRunReport* rep) {
   }
   asws_freeRunCheck(&rc);
   if (code != 0) return code;
-  for (int64_t i = 0; i < r->npend; i++) r->todo += shardExpect(r, r->pend[i]);
+  for (int64_t i = 0; i < r->npend; i++)
+    r->todo += shardExpect(r, r->pend[i]);
   return 0;
 }
 
@@ -873,7 +880,8 @@ static int buildIndex(Run* r, const char* state, const char* session, char* msg,
   int64_t* cnt = malloc(sizeof(int64_t) * (size_t)(n + 1));
   int rc = cnt ? 0 : -1;
   if (!cnt) snprintf(msg, cap, "out of memory building the results index");
-  for (int64_t i = 0; cnt && i < n; i++) cnt[i] = shardCount(r, r->have[i]);
+  for (int64_t i = 0; cnt && i < n; i++)
+    cnt[i] = shardCount(r, r->have[i]);
   aswsShardList sl = {n, r->have, cnt};
   if (rc == 0) rc = asws_h5BuildResults(r->s, r->dir, &p, &sl, NULL, msg, cap);
   if (rc == 0) {
@@ -890,9 +898,10 @@ static int buildIndex(Run* r, const char* state, const char* session, char* msg,
 static void freeRun(Run* r) {
   free(r->pend);
   free(r->have);
-  for (int i = 0; i < r->npartial; i++) free(r->partial[i].done);
+  for (int i = 0; i < r->npartial; i++)
+    free(r->partial[i].done);
   free(r->partial);
-  for (Shard* lists[3] = {r->open, r->ready, r->pool}, **l = lists; l < lists + 3; l++) {
+  for (Shard *lists[3] = {r->open, r->ready, r->pool}, **l = lists; l < lists + 3; l++) {
     for (Shard* x = *l; x;) {
       Shard* n = x->next;
       free(x->recs);
@@ -1037,8 +1046,9 @@ static int rebuildManifest(Run* r, aswsRunReport* rep) {
   }
   free(ix);
   if (r->K == 0) return -1;  // no shard: start as a new run
-  if (writeManifest(r, NULL, NULL, "manifest.json was missing: rebuilt from the study and the "
-                                   "shards") != 0) {
+  if (writeManifest(r, NULL, NULL,
+                    "manifest.json was missing: rebuilt from the study and the "
+                    "shards") != 0) {
     return fail(rep, 2, "cannot write the manifest into '%s': %s", r->dir, r->err);
   }
   snprintf(rep->warn, sizeof(rep->warn),
@@ -1094,8 +1104,8 @@ static int openRunDir(Run* r, aswsRunReport* rep, int* lockfd) {
   }
   // Resume: the same study (its canonical form: comments and layout may differ), or --force.
   const int text_changed = strcmp(m.study_sha256, r->s->sha256) != 0;
-  const int same_study = m.format_version >= 2 ? strcmp(m.canon_sha256, r->s->canon_sha256) == 0
-                                               : !text_changed;
+  const int same_study =
+      m.format_version >= 2 ? strcmp(m.canon_sha256, r->s->canon_sha256) == 0 : !text_changed;
   const int changed = !same_study || strcmp(m.inputs_sha256, r->s->inputs_sha256) != 0;
   r->K = m.shard_cases;
   // Another build may round differently (another revision, or the same one built with other
@@ -1105,8 +1115,8 @@ static int openRunDir(Run* r, aswsRunReport* rep, int* lockfd) {
              "this run was started by armsweep git %s (arithmetic: %s) and continued by git %s "
              "(%s): the cases of the two builds agree to rounding, not bit for bit "
              "(sessions.jsonl records which session computed what)",
-             m.git_rev[0] ? m.git_rev : "unknown", m.build_arith[0] ? m.build_arith : "not recorded",
-             asw_gitrev(), asw_buildArith());
+             m.git_rev[0] ? m.git_rev : "unknown",
+             m.build_arith[0] ? m.build_arith : "not recorded", asw_gitrev(), asw_buildArith());
   }
   if (changed && !o->force) {
     return fail(rep, 1,
@@ -1127,8 +1137,8 @@ static int openRunDir(Run* r, aswsRunReport* rep, int* lockfd) {
   r->nshards = m.nshards;
   // Rewritten when forced, when only comments or layout of the study changed (the run's
   // study.yaml follows the text), or to add the columns of a manifest written before them.
-  const char* why = changed ? "continued with --force"
-                    : text_changed ? "the study's text changed, not its content"
+  const char* why = changed                ? "continued with --force"
+                    : text_changed         ? "the study's text changed, not its content"
                     : m.format_version < 2 ? "columns and publication records added"
                                            : NULL;
   if (why && writeManifest(r, changed ? m.study_sha256 : NULL, m.created_utc, why) != 0) {
@@ -1196,9 +1206,9 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep) {
   int rc = openRunDir(&r, rep, &lockfd);
   if (rc == -1) {
     // New run: shard size, manifest and study copy, shard directory.
-    r.K = o->shard_cases > 0 ? o->shard_cases
-                             : (s->shard_cases > 0 ? s->shard_cases
-                                                   : asws_autoShardCases(s, r.layout.bytes));
+    r.K = o->shard_cases > 0
+              ? o->shard_cases
+              : (s->shard_cases > 0 ? s->shard_cases : asws_autoShardCases(s, r.layout.bytes));
     if (r.K > s->ncases && s->ncases > 0) r.K = s->ncases;
     r.nshards = (s->ncases + r.K - 1) / r.K;
     if (writeManifest(&r, NULL, NULL, NULL) != 0) {
@@ -1239,8 +1249,9 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep) {
   pthread_cond_init(&r.cv_writer, NULL);
   pthread_cond_init(&r.cv_space, NULL);
   if (o->progress != ASWS_PROGRESS_NONE) {
-    fprintf(stderr, "run: %s: %lld cases (%lld done, %lld to compute), %d threads, shards of %lld\n",
-            r.dir, (long long)s->ncases, (long long)doneTotal(&r), (long long)r.todo, r.threads,
+    fprintf(stderr,
+            "run: %s: %lld cases (%lld done, %lld to compute), %d threads, shards of %lld\n", r.dir,
+            (long long)s->ncases, (long long)doneTotal(&r), (long long)r.todo, r.threads,
             (long long)r.K);
   }
   pthread_t writer;

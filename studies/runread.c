@@ -147,7 +147,8 @@ int asws_info(const char* out_dir, int verify, int partial, FILE* out) {
   if (damaged && partial) {
     fprintf(out, "PARTIAL READING of %s: damaged parts are left out: %s\n", out_dir, sum);
   }
-  fprintf(out, "run:      %s\nstudy:    %s (%s)\nsha256:   %s\ncreated:  %s (armsweep %s, git %s)\n",
+  fprintf(out,
+          "run:      %s\nstudy:    %s (%s)\nsha256:   %s\ncreated:  %s (armsweep %s, git %s)\n",
           out_dir, m->study_name, m->study_file, m->study_sha256, m->created_utc,
           m->armsweep_version, m->git_rev);
   fprintf(out, "cases:    %lld in %lld shards of %lld\n", (long long)m->ncases,
@@ -160,8 +161,10 @@ int asws_info(const char* out_dir, int verify, int partial, FILE* out) {
             (long long)rc.count[ASWS_SH_UNRECORDED]);
   }
   if (rc.tmp) fprintf(out, ", %lld unfinished .tmp (ignored)", (long long)rc.tmp);
-  if (rc.count[ASWS_SH_DELETED]) fprintf(out, ", %lld deleted", (long long)rc.count[ASWS_SH_DELETED]);
-  if (rc.count[ASWS_SH_DAMAGED]) fprintf(out, ", %lld damaged", (long long)rc.count[ASWS_SH_DAMAGED]);
+  if (rc.count[ASWS_SH_DELETED])
+    fprintf(out, ", %lld deleted", (long long)rc.count[ASWS_SH_DELETED]);
+  if (rc.count[ASWS_SH_DAMAGED])
+    fprintf(out, ", %lld damaged", (long long)rc.count[ASWS_SH_DAMAGED]);
   fputc('\n', out);
   for (int64_t i = 0; i < rc.n; i++) {
     const aswsShardState* s = &rc.st[i];
@@ -182,7 +185,8 @@ int asws_info(const char* out_dir, int verify, int partial, FILE* out) {
     fprintf(out, ", incomplete: resume with 'armsweep run --resume %s'\n", out_dir);
   }
   for (int i = 1; i < ASWS_NCASE_STATUS; i++) {
-    if (rc.status[i]) fprintf(out, "  %-22s %lld\n", asws_caseStatusName(i), (long long)rc.status[i]);
+    if (rc.status[i])
+      fprintf(out, "  %-22s %lld\n", asws_caseStatusName(i), (long long)rc.status[i]);
   }
   if (rc.filtered) {
     fprintf(out, "  %-22s %lld (not run: the knob path leaves the reach envelope)\n",
@@ -192,8 +196,9 @@ int asws_info(const char* out_dir, int verify, int partial, FILE* out) {
   statusLine(out_dir, state, sizeof(state), when, sizeof(when));
   if (state[0]) fprintf(out, "last run: %s, %s\n", state, when);
   if (verify) {
-    fprintf(out, "verify:   %s (%lld case%s with a bad CRC-32; every shard's size and SHA-256 "
-                 "checked against its record)\n",
+    fprintf(out,
+            "verify:   %s (%lld case%s with a bad CRC-32; every shard's size and SHA-256 "
+            "checked against its record)\n",
             rc.crc_bad || rc.count[ASWS_SH_DAMAGED] ? "FAILED" : "ok", (long long)rc.crc_bad,
             rc.crc_bad == 1 ? "" : "s");
   }
@@ -265,7 +270,8 @@ static void lastFinished(const char* out_dir, char* out, size_t cap) {
     if (nl) *nl = '\0';
     cJSON* j = cJSON_Parse(line);
     const cJSON* v = j ? cJSON_GetObjectItemCaseSensitive(j, "finished_utc") : NULL;
-    if (v && cJSON_IsString(v) && v->valuestring && v->valuestring[0]) snprintf(out, cap, "%.31s", v->valuestring);
+    if (v && cJSON_IsString(v) && v->valuestring && v->valuestring[0])
+      snprintf(out, cap, "%.31s", v->valuestring);
     cJSON_Delete(j);
     line = nl ? nl + 1 : NULL;
   }

@@ -53,13 +53,15 @@
     "N\xc2\xb7m\xc2\xb7s/rad", 2) \
   X(FRICTION, "friction_Nm", "friction_Nm", 2, "N*m", 0, 200, \
     "Coulomb friction torque of the steering", "steering friction", "N\xc2\xb7m", 2)
+
 // clang-format on
 
 enum {
+
 #define ASWS_X_PARAM_ENUM_(id, name, key, sec, unit, lo, hi, desc, plain, punit, dec) ASWS_P_##id,
   ASWS_PARAM_LIST(ASWS_X_PARAM_ENUM_)
 #undef ASWS_X_PARAM_ENUM_
-  ASWS_NPARAM
+      ASWS_NPARAM
 };
 
 //------------------------------------------------------------------------------------------------
@@ -72,10 +74,10 @@ typedef enum aswsType_ { ASWS_I64, ASWS_I32, ASWS_U32, ASWS_U8, ASWS_F64, ASWS_F
 
 enum {  // inner dimensions of a per-case dataset
   ASWS_D_NONE = 0,
-  ASWS_D_JOINT,     // ASW_NJOINT
-  ASWS_D_MUSCLE,    // nmus
-  ASWS_D_FSTATUS,   // frame status (ASW_FRAME_NOT_RUN + 1)
-  ASWS_D_FRAME,     // fmax (envelope per frame) or nbins (binned)
+  ASWS_D_JOINT,    // ASW_NJOINT
+  ASWS_D_MUSCLE,   // nmus
+  ASWS_D_FSTATUS,  // frame status (ASW_FRAME_NOT_RUN + 1)
+  ASWS_D_FRAME,    // fmax (envelope per frame) or nbins (binned)
   ASWS_D_FRAME_MUSCLE
 };
 
@@ -164,17 +166,19 @@ enum {                       // when a dataset is stored
     "muscle activation over the turn (NaN: frame not solved or beyond n_frames)") \
   X(ENV_TH, "/envelope/theta_deg", ASWS_F32, ASWS_D_FRAME, ASWS_WHEN_ENVELOPE_FRAMES, "deg", \
     "steering angle of each frame")
+
 // clang-format on
 
 // Output ids: ASWS_OUT_CASE, ..., ASWS_OUT_P_CENTER_X (the parameter columns), ...
 enum {
+
 #define ASWS_X_OUT_ENUM_(id, path, type, dims, when, units, desc) ASWS_OUT_##id,
 #define ASWS_X_OUT_PENUM_(id, name, key, sec, unit, lo, hi, desc, plain, punit, dec) \
   ASWS_OUT_P_##id,
   ASWS_OUTPUT_LIST(ASWS_X_OUT_ENUM_, ASWS_X_OUT_PENUM_)
 #undef ASWS_X_OUT_ENUM_
 #undef ASWS_X_OUT_PENUM_
-  ASWS_NOUTPUT
+      ASWS_NOUTPUT
 };
 
 _Static_assert(ASWS_OUT_P_CENTER_X + ASWS_NPARAM - 1 == ASWS_OUT_P_FRICTION,
@@ -182,15 +186,15 @@ _Static_assert(ASWS_OUT_P_CENTER_X + ASWS_NPARAM - 1 == ASWS_OUT_P_FRICTION,
 
 // Dataset path of an output id ("" outside the list): ASWS_PATH(HPEAK) is "/metrics/H_peak".
 static inline const char* asws_outputPath(int id) {
-#define ASWS_X_OUT_PATH_(id, path, type, dims, when, units, desc) path,
-#define ASWS_X_OUT_PPATH_(id, name, key, sec, unit, lo, hi, desc, plain, punit, dec) \
-  "/cases/" name,
+#define ASWS_X_OUT_PATH_(id, path, type, dims, when, units, desc)                    path,
+#define ASWS_X_OUT_PPATH_(id, name, key, sec, unit, lo, hi, desc, plain, punit, dec) "/cases/" name,
   static const char* const kPath[ASWS_NOUTPUT] = {
       ASWS_OUTPUT_LIST(ASWS_X_OUT_PATH_, ASWS_X_OUT_PPATH_)};
 #undef ASWS_X_OUT_PATH_
 #undef ASWS_X_OUT_PPATH_
   return id >= 0 && id < ASWS_NOUTPUT ? kPath[id] : "";
 }
+
 #define ASWS_PATH(id) asws_outputPath(ASWS_OUT_##id)
 
 #endif  // ASW_SCHEMA_H

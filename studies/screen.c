@@ -111,13 +111,12 @@ int asws_screen(const char* path, aswsScreenFn fn, const void* arg, const aswsSc
   }
   const int sig = WIFSIGNALED(st) ? WTERMSIG(st) : 0;
   if (sig == SIGALRM) {
-    snprintf(msg, cap,
-             "'%s' is damaged: the HDF5 library did not finish reading it within %.0f s", path,
-             seconds);
+    snprintf(msg, cap, "'%s' is damaged: the HDF5 library did not finish reading it within %.0f s",
+             path, seconds);
   } else if (sig) {
     snprintf(msg, cap,
-             "'%s' is damaged: the HDF5 library failed on it (%s); nothing was read from it",
-             path, strsignal(sig));
+             "'%s' is damaged: the HDF5 library failed on it (%s); nothing was read from it", path,
+             strsignal(sig));
   } else {
     snprintf(msg, cap,
              "'%s' is damaged: reading it failed (out of memory, or the HDF5 library stopped "

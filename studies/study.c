@@ -1,12 +1,14 @@
 // study.c: load and validate study files, build the subjects' models, expand the cases.
 //
 // A study file (docs/study-format.md) is parsed and checked with the table-driven validator of
-// engine/include/armsweep_yaml.h: the fixed parts of the format are schema tables below; a parameter that
-// may be fixed or swept is checked by readSweep() against a schema built from the parameter
-// table; cross-field rules (from < to, zip lengths, both stature and mass, ...) report through
-// ys_report() so every message carries file:line:col. The expanded case set is never stored:
-// asws_caseParams() maps a case index to its parameters (mixed radix over the dimensions, or a
-// keyed permutation per dimension for the Latin hypercube).
+// engine/include/armsweep_yaml.h: the fixed parts of the format are schema tables below; a
+// parameter that may be fixed or swept is checked by readSweep() against a schema built from the
+// parameter table; cross-field rules (from < to, zip lengths, both stature and mass, ...) report
+// through ys_report() so every message carries file:line:col. The expanded case set is never
+// stored: asws_caseParams() maps a case index to its parameters (mixed radix over the dimensions,
+// or a keyed permutation per dimension for the Latin hypercube).
+#include "study.h"
+
 #include <libfyaml.h>
 #include <math.h>
 #include <stdio.h>
@@ -14,21 +16,27 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "armsweep_io.h"
+#include "armsweep_units.h"
+#include "armsweep_yaml.h"
 #include "clearance.h"
 #include "profile.h"
 #include "reach.h"
-#include "armsweep_io.h"
-#include "study.h"
-#include "armsweep_units.h"
-#include "armsweep_yaml.h"
 
 //------------------------------------------------------------------------------------------------
 // Parameter table
 
 static const aswsParamDef kParams[ASWS_NPARAM] = {
-#define PARAM_DEF_(id, nm, ky, sec, un, lo, hi, ds, pl, pu, dec)                        \
-  [ASWS_P_##id] = {.name = (nm), .key = (ky), .section = (sec), .unit = (un), .min = (lo), \
-                   .max = (hi), .desc = (ds), .plain = (pl), .plain_unit = (pu),          \
+#define PARAM_DEF_(id, nm, ky, sec, un, lo, hi, ds, pl, pu, dec) \
+  [ASWS_P_##id] = {.name = (nm),                                 \
+                   .key = (ky),                                  \
+                   .section = (sec),                             \
+                   .unit = (un),                                 \
+                   .min = (lo),                                  \
+                   .max = (hi),                                  \
+                   .desc = (ds),                                 \
+                   .plain = (pl),                                \
+                   .plain_unit = (pu),                           \
                    .decimals = (dec)},
     ASWS_PARAM_LIST(PARAM_DEF_)
 #undef PARAM_DEF_
@@ -66,7 +74,9 @@ const char* asws_caseStatusName(int s) {
 static const char* const kGroupValues[] = {
     "shoulder",     "elbow_flexor",   "elbow_extensor", "forearm_rotator",
     "wrist_flexor", "wrist_extensor", "hand",           NULL};
+
 enum { kNGroups = 7 };
+
 static const char* const kAngleNames[ASW_NANGLE + 1] = {
     "alpha1", "alpha2", "alpha3", "alpha4", "alpha5", "alpha6", "alpha7", "alpha8", "alpha9", NULL};
 static const char* const kSideValues[] = {"right", "left", NULL};
@@ -78,7 +88,8 @@ static const char* const kCritValues[] = {"qp", "paper", "minmax", NULL};
 static const char* const kMethodValues[] = {"product", "lhs", NULL};
 static const char* const kEnvValues[] = {"none", "frames", "binned", NULL};
 
-#define SWEEP_KEY(n) {.name = (n), .type = YS_ANY}
+#define SWEEP_KEY(n) \
+  { .name = (n), .type = YS_ANY }
 // The sweepable keys of one section, from ASWS_PARAM_LIST: SECTION_KEYS(1) expands to the
 // SWEEP_KEY of every parameter of section 1 (the row's section number selects IN_SECTION_s_t,
 // which keeps the key when s == t).
@@ -90,20 +101,26 @@ static const char* const kEnvValues[] = {"none", "frames", "binned", NULL};
 #define IN_SECTION_1_2(k)
 #define IN_SECTION_2_0(k)
 #define IN_SECTION_2_1(k)
-#define IN_SECTION_2_2(k) SWEEP_KEY(k),
+#define IN_SECTION_2_2(k)                   SWEEP_KEY(k),
 #define SECTION_KEY_0(id, nm, ky, sec, ...) IN_SECTION_##sec##_0(ky)
 #define SECTION_KEY_1(id, nm, ky, sec, ...) IN_SECTION_##sec##_1(ky)
 #define SECTION_KEY_2(id, nm, ky, sec, ...) IN_SECTION_##sec##_2(ky)
 
 static const ysKey kTurnKeys[] = {ASWS_PARAM_LIST(SECTION_KEY_1){0}};
-static const ysKey kCsvKeys[] = {
-    {.name = "file", .type = YS_STRING, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1,
-     .max = 1000},
-    {.name = "smooth_s", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX, .min = 0, .max = 10,
-     .unit = "s"},
-    {0}};
-static const ysKey kSteeringKeys[] = {
-    {.name = "mode", .type = YS_ENUM, .values = kModeValues}, ASWS_PARAM_LIST(SECTION_KEY_2){0}};
+static const ysKey kCsvKeys[] = {{.name = "file",
+                                  .type = YS_STRING,
+                                  .flags = YS_REQUIRED | YS_MIN | YS_MAX,
+                                  .min = 1,
+                                  .max = 1000},
+                                 {.name = "smooth_s",
+                                  .type = YS_NUMBER,
+                                  .flags = YS_MIN_EXCL | YS_MAX,
+                                  .min = 0,
+                                  .max = 10,
+                                  .unit = "s"},
+                                 {0}};
+static const ysKey kSteeringKeys[] = {{.name = "mode", .type = YS_ENUM, .values = kModeValues},
+                                      ASWS_PARAM_LIST(SECTION_KEY_2){0}};
 static const ysKey kTaskKeys[] = {
     {.name = "turn", .type = YS_MAP, .keys = kTurnKeys},
     {.name = "csv", .type = YS_MAP, .keys = kCsvKeys},
@@ -113,37 +130,51 @@ static const ysKey kTaskKeys[] = {
     {.name = "capacity", .type = YS_BOOL},
     {0}};
 static const ysKey kCockpitKeys[] = {
-    {.name = "center_mm", .type = YS_VEC3, .flags = YS_MIN | YS_MAX, .min = -2000, .max = 2000,
+    {.name = "center_mm",
+     .type = YS_VEC3,
+     .flags = YS_MIN | YS_MAX,
+     .min = -2000,
+     .max = 2000,
      .unit = "mm"},
     ASWS_PARAM_LIST(SECTION_KEY_0){.name = "grip", .type = YS_ENUM, .values = kGripValues},
     {0}};
 
-static const ysKey kLimitKeys[] = {
-    {.name = "min", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = -360, .max = 360,
-     .unit = "deg"},
-    {.name = "max", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = -360, .max = 360,
-     .unit = "deg"},
-    {0}};
-#define LIMIT_KEY(n) {.name = (n), .type = YS_MAP, .keys = kLimitKeys}
-static const ysKey kLimitsKeys[] = {LIMIT_KEY("alpha1"), LIMIT_KEY("alpha2"), LIMIT_KEY("alpha3"),
-                                    LIMIT_KEY("alpha4"), LIMIT_KEY("alpha5"), LIMIT_KEY("alpha6"),
-                                    LIMIT_KEY("alpha7"), LIMIT_KEY("alpha8"), LIMIT_KEY("alpha9"),
-                                    {0}};
+static const ysKey kLimitKeys[] = {{.name = "min",
+                                    .type = YS_NUMBER,
+                                    .flags = YS_MIN | YS_MAX,
+                                    .min = -360,
+                                    .max = 360,
+                                    .unit = "deg"},
+                                   {.name = "max",
+                                    .type = YS_NUMBER,
+                                    .flags = YS_MIN | YS_MAX,
+                                    .min = -360,
+                                    .max = 360,
+                                    .unit = "deg"},
+                                   {0}};
+#define LIMIT_KEY(n) \
+  { .name = (n), .type = YS_MAP, .keys = kLimitKeys }
+static const ysKey kLimitsKeys[] = {LIMIT_KEY("alpha1"), LIMIT_KEY("alpha2"),
+                                    LIMIT_KEY("alpha3"), LIMIT_KEY("alpha4"),
+                                    LIMIT_KEY("alpha5"), LIMIT_KEY("alpha6"),
+                                    LIMIT_KEY("alpha7"), LIMIT_KEY("alpha8"),
+                                    LIMIT_KEY("alpha9"), {0}};
 #define WEIGHT_KEY(n) \
-  {.name = (n), .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 100, .unit = "-"}
-static const ysKey kWeightsKeys[] = {
-    WEIGHT_KEY("alpha1"), WEIGHT_KEY("alpha2"), WEIGHT_KEY("alpha3"),
-    WEIGHT_KEY("alpha4"), WEIGHT_KEY("alpha5"), WEIGHT_KEY("alpha6"),
-    WEIGHT_KEY("alpha7"), WEIGHT_KEY("alpha8"), WEIGHT_KEY("alpha9"), {0}};
+  { .name = (n), .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 100, .unit = "-" }
+static const ysKey kWeightsKeys[] = {WEIGHT_KEY("alpha1"), WEIGHT_KEY("alpha2"),
+                                     WEIGHT_KEY("alpha3"), WEIGHT_KEY("alpha4"),
+                                     WEIGHT_KEY("alpha5"), WEIGHT_KEY("alpha6"),
+                                     WEIGHT_KEY("alpha7"), WEIGHT_KEY("alpha8"),
+                                     WEIGHT_KEY("alpha9"), {0}};
 #define FACTOR_KEY(n) \
-  {.name = (n), .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 10, .unit = "-"}
+  { .name = (n), .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 10, .unit = "-" }
 static const ysKey kFactorItem = FACTOR_KEY("factor");
 static const ysKey kGroupKeys[] = {FACTOR_KEY("shoulder"),       FACTOR_KEY("elbow_flexor"),
                                    FACTOR_KEY("elbow_extensor"), FACTOR_KEY("forearm_rotator"),
                                    FACTOR_KEY("wrist_flexor"),   FACTOR_KEY("wrist_extensor"),
                                    FACTOR_KEY("hand"),           {0}};
 #define GRADE_KEY(n) \
-  {.name = (n), .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 5, .unit = "-"}
+  { .name = (n), .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 5, .unit = "-" }
 static const ysKey kGradeItem = GRADE_KEY("grade");
 static const ysKey kKeyMuscleKeys[] = {GRADE_KEY("C5"), GRADE_KEY("C6"), GRADE_KEY("C7"),
                                        GRADE_KEY("C8"), GRADE_KEY("T1"), {0}};
@@ -178,9 +209,17 @@ static const ysKey kSubjectKeys[] = {
     {.name = "source", .type = YS_STRING},
     {.name = "model", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 1, .max = 255},
     {.name = "side", .type = YS_ENUM, .values = kSideValues},
-    {.name = "stature_m", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 1.0, .max = 2.3,
+    {.name = "stature_m",
+     .type = YS_NUMBER,
+     .flags = YS_MIN | YS_MAX,
+     .min = 1.0,
+     .max = 2.3,
      .unit = "m"},
-    {.name = "body_mass_kg", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 25, .max = 250,
+    {.name = "body_mass_kg",
+     .type = YS_NUMBER,
+     .flags = YS_MIN | YS_MAX,
+     .min = 25,
+     .max = 250,
      .unit = "kg"},
     {.name = "limits_deg", .type = YS_MAP, .keys = kLimitsKeys},
     {.name = "weights", .type = YS_MAP, .keys = kWeightsKeys},
@@ -193,10 +232,10 @@ static const ysKey kProfileSchema = {.name = "profile", .type = YS_MAP, .keys = 
 static const char* const kProfileOverKeys[] = {"name",      "profile",      "description", "side",
                                                "stature_m", "body_mass_kg", "model",       NULL};
 
-static const ysKey kZipName = {.name = "parameter", .type = YS_STRING, .flags = YS_MIN | YS_MAX,
-                               .min = 1, .max = 63};
-static const ysKey kZipGroup = {.name = "zip group", .type = YS_SEQ, .flags = YS_MIN, .min = 2,
-                                .item = &kZipName};
+static const ysKey kZipName = {
+    .name = "parameter", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 1, .max = 63};
+static const ysKey kZipGroup = {
+    .name = "zip group", .type = YS_SEQ, .flags = YS_MIN, .min = 2, .item = &kZipName};
 static const ysKey kSamplingKeys[] = {
     {.name = "method", .type = YS_ENUM, .values = kMethodValues},
     {.name = "samples", .type = YS_INTEGER, .flags = YS_MIN | YS_MAX, .min = 1, .max = 1e9},
@@ -204,11 +243,23 @@ static const ysKey kSamplingKeys[] = {
     {0}};
 static const ysKey kStoreKeys[] = {
     {.name = "envelope", .type = YS_ENUM, .values = kEnvValues},
-    {.name = "bin_deg", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX, .min = 0, .max = 360,
+    {.name = "bin_deg",
+     .type = YS_NUMBER,
+     .flags = YS_MIN_EXCL | YS_MAX,
+     .min = 0,
+     .max = 360,
      .unit = "deg"},
-    {.name = "bin_from_deg", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = -1080,
-     .max = 1080, .unit = "deg"},
-    {.name = "bin_to_deg", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = -1080, .max = 1080,
+    {.name = "bin_from_deg",
+     .type = YS_NUMBER,
+     .flags = YS_MIN | YS_MAX,
+     .min = -1080,
+     .max = 1080,
+     .unit = "deg"},
+    {.name = "bin_to_deg",
+     .type = YS_NUMBER,
+     .flags = YS_MIN | YS_MAX,
+     .min = -1080,
+     .max = 1080,
      .unit = "deg"},
     {.name = "shard_cases", .type = YS_INTEGER, .flags = YS_MIN | YS_MAX, .min = 1, .max = 1e6},
     {.name = "compression", .type = YS_INTEGER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 9},
@@ -218,10 +269,17 @@ static const char* const kReachKindValues[] = {"alpha", "hull", NULL};
 static const char* const kMeshUnitValues[] = {"mm", "m", NULL};
 static const ysKey kGeometryKeys[] = {
     {.name = "reach_filter", .type = YS_BOOL},
-    {.name = "reach_samples", .type = YS_INTEGER, .flags = YS_MIN | YS_MAX,
-     .min = ASWG_REACH_MIN_SAMPLES, .max = ASWG_REACH_MAX_SAMPLES},
+    {.name = "reach_samples",
+     .type = YS_INTEGER,
+     .flags = YS_MIN | YS_MAX,
+     .min = ASWG_REACH_MIN_SAMPLES,
+     .max = ASWG_REACH_MAX_SAMPLES},
     {.name = "reach_kind", .type = YS_ENUM, .values = kReachKindValues},
-    {.name = "reach_margin_mm", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 1000,
+    {.name = "reach_margin_mm",
+     .type = YS_NUMBER,
+     .flags = YS_MIN | YS_MAX,
+     .min = 0,
+     .max = 1000,
      .unit = "mm"},
     {.name = "run_filtered", .type = YS_BOOL},
     {.name = "cockpit_mesh", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 1, .max = 1000},
@@ -242,7 +300,10 @@ static const ysKey kAssessmentKeys[] = {
     {0}};
 
 static const ysKey kRootKeys[] = {
-    {.name = "study", .type = YS_STRING, .flags = YS_REQUIRED | YS_MIN | YS_MAX, .min = 1,
+    {.name = "study",
+     .type = YS_STRING,
+     .flags = YS_REQUIRED | YS_MIN | YS_MAX,
+     .min = 1,
      .max = 63},
     {.name = "description", .type = YS_STRING, .flags = YS_MAX, .max = 255},
     {.name = "model", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 1, .max = 255},
@@ -250,8 +311,12 @@ static const ysKey kRootKeys[] = {
     {.name = "seed", .type = YS_INTEGER, .flags = YS_MIN, .min = 0},
     {.name = "task", .type = YS_MAP, .keys = kTaskKeys},
     {.name = "cockpit", .type = YS_MAP, .keys = kCockpitKeys},
-    {.name = "subjects", .type = YS_SEQ, .flags = YS_MIN | YS_MAX, .min = 1,
-     .max = ASWS_MAXSUBJECT, .item = &kSubjectItem},
+    {.name = "subjects",
+     .type = YS_SEQ,
+     .flags = YS_MIN | YS_MAX,
+     .min = 1,
+     .max = ASWS_MAXSUBJECT,
+     .item = &kSubjectItem},
     {.name = "sampling", .type = YS_MAP, .keys = kSamplingKeys},
     {.name = "store", .type = YS_MAP, .keys = kStoreKeys},
     {.name = "geometry", .type = YS_MAP, .keys = kGeometryKeys},
@@ -283,8 +348,7 @@ static const char* unitOrNull(const char* u) {
   return aswu_find(u) ? u : NULL;
 }
 
-static int addFactor(Loader* L, int param, int kind, int n, const double* v, double lo,
-                     double hi) {
+static int addFactor(Loader* L, int param, int kind, int n, const double* v, double lo, double hi) {
   aswsStudy* s = L->s;
   if (s->nfactors >= ASWS_MAXDIM) return -1;
   aswsFactor* f = &s->factors[s->nfactors];
@@ -334,8 +398,12 @@ static void readSweep(Loader* L, struct fy_node* map, const char* key, int p, co
     return;
   }
   if (fy_node_is_sequence(n)) {
-    ysKey seq = {.name = key, .type = YS_SEQ, .flags = YS_MIN | YS_MAX, .min = 1,
-                 .max = ASWS_MAXLEVELS, .item = &num};
+    ysKey seq = {.name = key,
+                 .type = YS_SEQ,
+                 .flags = YS_MIN | YS_MAX,
+                 .min = 1,
+                 .max = ASWS_MAXLEVELS,
+                 .item = &num};
     if (ys_count(n) == 0) {
       ys_report(c, ASW_ERR_RANGE, n, "'%s': the list of values is empty", sub);
       return;
@@ -347,7 +415,8 @@ static void readSweep(Loader* L, struct fy_node* map, const char* key, int p, co
       ys_report(c, ASW_ERR_NOMEM, n, "out of memory");
       return;
     }
-    for (int i = 0; i < cnt; i++) ys_nodeNumber(ys_item(n, i), &v[i]);
+    for (int i = 0; i < cnt; i++)
+      ys_nodeNumber(ys_item(n, i), &v[i]);
     int f = addFactor(L, p, ASWS_LIST, cnt, v, 0, 0);
     free(v);
     if (f < 0) ys_report(c, ASW_ERR_NOMEM, n, "out of memory");
@@ -359,18 +428,33 @@ static void readSweep(Loader* L, struct fy_node* map, const char* key, int p, co
               "'%s': expected a number, a list of numbers or a sweep map, got an alias", sub);
     return;
   }
-  ysKey valseq = {.name = "values", .type = YS_SEQ, .flags = YS_MIN | YS_MAX, .min = 1,
-                  .max = ASWS_MAXLEVELS, .item = &num};
-  ysKey keys[] = {valseq,
-                  {.name = "from", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = d->min,
-                   .max = d->max, .unit = num.unit},
-                  {.name = "to", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = d->min,
-                   .max = d->max, .unit = num.unit},
-                  {.name = "step", .type = YS_NUMBER, .flags = YS_MIN_EXCL, .min = 0,
-                   .unit = num.unit},
-                  {.name = "count", .type = YS_INTEGER, .flags = YS_MIN | YS_MAX, .min = 2,
-                   .max = ASWS_MAXLEVELS},
-                  {0}};
+  ysKey valseq = {.name = "values",
+                  .type = YS_SEQ,
+                  .flags = YS_MIN | YS_MAX,
+                  .min = 1,
+                  .max = ASWS_MAXLEVELS,
+                  .item = &num};
+  ysKey keys[] = {
+      valseq,
+      {.name = "from",
+       .type = YS_NUMBER,
+       .flags = YS_MIN | YS_MAX,
+       .min = d->min,
+       .max = d->max,
+       .unit = num.unit},
+      {.name = "to",
+       .type = YS_NUMBER,
+       .flags = YS_MIN | YS_MAX,
+       .min = d->min,
+       .max = d->max,
+       .unit = num.unit},
+      {.name = "step", .type = YS_NUMBER, .flags = YS_MIN_EXCL, .min = 0, .unit = num.unit},
+      {.name = "count",
+       .type = YS_INTEGER,
+       .flags = YS_MIN | YS_MAX,
+       .min = 2,
+       .max = ASWS_MAXLEVELS},
+      {0}};
   ysKey sweep = {.name = key, .type = YS_MAP, .keys = keys};
   if (ys_validate(c, n, &sweep, sub) > 0) return;
   bool hv = ys_has(n, "values"), hf = ys_has(n, "from"), ht = ys_has(n, "to"),
@@ -390,7 +474,8 @@ static void readSweep(Loader* L, struct fy_node* map, const char* key, int p, co
     }
     double* v = malloc(sizeof(double) * (size_t)cnt);
     if (!v) return;
-    for (int i = 0; i < cnt; i++) ys_nodeNumber(ys_item(vn, i), &v[i]);
+    for (int i = 0; i < cnt; i++)
+      ys_nodeNumber(ys_item(vn, i), &v[i]);
     L->s->swept[p] = addFactor(L, p, ASWS_LIST, cnt, v, 0, 0);
     free(v);
     return;
@@ -424,14 +509,16 @@ static void readSweep(Loader* L, struct fy_node* map, const char* key, int p, co
     int k = (int)cnt;
     double* v = malloc(sizeof(double) * (size_t)k);
     if (!v) return;
-    for (int i = 0; i < k; i++) v[i] = from + i * step;
+    for (int i = 0; i < k; i++)
+      v[i] = from + i * step;
     L->s->swept[p] = addFactor(L, p, ASWS_RANGE, k, v, 0, 0);
     free(v);
   } else if (hc) {
     int k = ys_integer(n, "count", 2);
     double* v = malloc(sizeof(double) * (size_t)k);
     if (!v) return;
-    for (int i = 0; i < k; i++) v[i] = from + (to - from) * i / (k - 1);
+    for (int i = 0; i < k; i++)
+      v[i] = from + (to - from) * i / (k - 1);
     v[k - 1] = to;
     L->s->swept[p] = addFactor(L, p, ASWS_LINSPACE, k, v, 0, 0);
     free(v);
@@ -480,7 +567,8 @@ static bool hashFile(Loader* L, const char* path) {
   if (!f) return false;
   unsigned char buf[8192];
   size_t n;
-  while ((n = fread(buf, 1, sizeof(buf), f)) > 0) asws_sha256Update(&L->inputs, buf, n);
+  while ((n = fread(buf, 1, sizeof(buf), f)) > 0)
+    asws_sha256Update(&L->inputs, buf, n);
   fclose(f);
   return true;
 }
@@ -493,18 +581,17 @@ typedef struct ModelCache_ {
 } ModelCache;
 
 // Load (or reuse) the model called `name`; reports at node `at` on failure.
-static const aswModel* getModel(Loader* L, ModelCache* mc, const char* name,
-                                const char* fallback, struct fy_node* at, char* used,
-                                size_t used_cap) {
+static const aswModel* getModel(Loader* L, ModelCache* mc, const char* name, const char* fallback,
+                                struct fy_node* at, char* used, size_t used_cap) {
   char path[1024];
   modelPath(path, sizeof(path), L, name);
   snprintf(used, used_cap, "%s", name);
   if (fallback && access(path, R_OK) != 0) {
     char fb[1024];
     modelPath(fb, sizeof(fb), L, fallback);
-    int w = snprintf(L->s->model_note, sizeof(L->s->model_note),
-                     "model '%s' does not exist yet: using the fallback model '%s'", name,
-                     fallback);
+    int w =
+        snprintf(L->s->model_note, sizeof(L->s->model_note),
+                 "model '%s' does not exist yet: using the fallback model '%s'", name, fallback);
     if (w < 0) L->s->model_note[0] = '\0';
     snprintf(path, sizeof(path), "%s", fb);
     snprintf(used, used_cap, "%s", fallback);
@@ -563,7 +650,8 @@ static int findMuscle(ysCtx* c, const aswModel* m, const char* name, struct fy_n
     if (strcmp(m->mus[i].name, name) == 0) return i;
   }
   const char* names[ASW_MAXMUS];
-  for (int i = 0; i < m->nmus; i++) names[i] = m->mus[i].name;
+  for (int i = 0; i < m->nmus; i++)
+    names[i] = m->mus[i].name;
   const char* sug = ys_suggest(name, names, m->nmus);
   ys_report(c, ASW_ERR_INVALID, kn, "%s: model '%s' has no muscle '%s'%s%s%s", where, m->name, name,
             sug ? " (did you mean '" : "", sug ? sug : "", sug ? "'?)" : "");
@@ -573,7 +661,8 @@ static int findMuscle(ysCtx* c, const aswModel* m, const char* name, struct fy_n
 // Each muscle's factor from the grades of the roots C5..T1 (profile.h), reported at node n
 // (key `key` of the strength map) when the model lacks a muscle's roots. 1 on success.
 static int rootGrades(ysCtx* c, aswsSubject* sj, struct fy_node* n, const char* key,
-                      const double grades[ASWS_NKEY], double spared, const char* pre, const char* kp) {
+                      const double grades[ASWS_NKEY], double spared, const char* pre,
+                      const char* kp) {
   const aswModel* m = &sj->model;
   double f[ASW_MAXMUS];
   asws_isncsciFactors(m, grades, spared, f);
@@ -587,7 +676,8 @@ static int rootGrades(ysCtx* c, aswsSubject* sj, struct fy_node* n, const char* 
       return 0;
     }
   }
-  for (int i = 0; i < m->nmus; i++) sj->strength[i] = f[i];
+  for (int i = 0; i < m->nmus; i++)
+    sj->strength[i] = f[i];
   return 1;
 }
 
@@ -614,7 +704,8 @@ static void isncsciStrength(ysCtx* c, aswsSubject* sj, struct fy_node* sci, doub
     return;
   }
   if (!rootGrades(c, sj, sci, "isncsci", grades, spared, pre, kp)) return;
-  for (int k = 0; k < ASWS_NKEY; k++) sj->key_grades[k] = grades[k];
+  for (int k = 0; k < ASWS_NKEY; k++)
+    sj->key_grades[k] = grades[k];
   sj->isncsci_level = level;
 }
 
@@ -632,7 +723,8 @@ static void rootStrength(ysCtx* c, aswsSubject* sj, struct fy_node* roots, struc
     return;
   }
   double grades[ASWS_NKEY];
-  for (int k = 0; k < ASWS_NKEY; k++) grades[k] = ys_number(roots, kLevelValues[k], 5);
+  for (int k = 0; k < ASWS_NKEY; k++)
+    grades[k] = ys_number(roots, kLevelValues[k], 5);
   rootGrades(c, sj, roots, "roots", grades, spared, pre, kp);
 }
 
@@ -694,7 +786,8 @@ static void buildSubject(Loader* L, ysCtx* c, aswsSubject* sj, struct fy_node* n
   ysCtx* kc;
   struct fy_node* sn = subjectKey(n, over, c, L->c, "side", &kc);
   sj->side = (aswSide)ys_enum(sn, "side", kSideValues, ASW_RIGHT);
-  struct fy_node* zn = over && (ys_has(over, "stature_m") || ys_has(over, "body_mass_kg")) ? over : n;
+  struct fy_node* zn =
+      over && (ys_has(over, "stature_m") || ys_has(over, "body_mass_kg")) ? over : n;
   kc = zn == over ? L->c : c;
   bool hs = ys_has(zn, "stature_m"), hm = ys_has(zn, "body_mass_kg");
   if (hs != hm) {
@@ -705,8 +798,8 @@ static void buildSubject(Loader* L, ysCtx* c, aswsSubject* sj, struct fy_node* n
     sj->stature = ys_number(zn, "stature_m", 0);
     sj->body_mass = ys_number(zn, "body_mass_kg", 0);
     if (asw_scaleModel(m, m, sj->stature, sj->body_mass) != ASW_OK) {
-      ys_report(kc, ASW_ERR_RANGE, ys_get(zn, "stature_m"), "%scannot scale the model to %g m, %g kg",
-                pre, sj->stature, sj->body_mass);
+      ys_report(kc, ASW_ERR_RANGE, ys_get(zn, "stature_m"),
+                "%scannot scale the model to %g m, %g kg", pre, sj->stature, sj->body_mass);
     }
   }
   // Joint-limit overrides, then min < max on the merged limits.
@@ -718,8 +811,8 @@ static void buildSubject(Loader* L, ysCtx* c, aswsSubject* sj, struct fy_node* n
     if (ys_has(an, "max")) m->alpha_max[a] = aswu_deg(ys_number(an, "max", 0));
     if (!(m->alpha_min[a] < m->alpha_max[a])) {
       ys_report(c, ASW_ERR_RANGE, an,
-                "%s'%s/limits_deg/%s': min = %g deg must be less than max = %g deg", pre, kp, kAngleNames[a], aswu_toDeg(m->alpha_min[a]),
-                aswu_toDeg(m->alpha_max[a]));
+                "%s'%s/limits_deg/%s': min = %g deg must be less than max = %g deg", pre, kp,
+                kAngleNames[a], aswu_toDeg(m->alpha_min[a]), aswu_toDeg(m->alpha_max[a]));
     }
   }
   struct fy_node* w = ys_get(n, "weights");
@@ -733,7 +826,8 @@ static void buildSubject(Loader* L, ysCtx* c, aswsSubject* sj, struct fy_node* n
   const double spared = ys_number(st, "spared", sci ? asws_sciSpared : 1);
   sj->strength_spared = spared;
   sj->strength_sd = ys_number(st, "sd", kDefaultStrengthSd);
-  for (int i = 0; i < m->nmus; i++) sj->strength[i] = 1;
+  for (int i = 0; i < m->nmus; i++)
+    sj->strength[i] = 1;
   if (sci) isncsciStrength(c, sj, sci, spared, pre, kp);
   struct fy_node* roots = ys_get(st, "roots");
   if (roots) rootStrength(c, sj, roots, sci, spared, pre, kp);
@@ -761,7 +855,8 @@ static void buildSubject(Loader* L, ysCtx* c, aswsSubject* sj, struct fy_node* n
       if (mi >= 0 && ys_nodeNumber(fy_node_pair_value(pr), &v) == 1) sj->strength[mi] *= v;
     }
   }
-  for (int i = 0; i < m->nmus; i++) m->mus[i].F0 *= sj->strength[i];
+  for (int i = 0; i < m->nmus; i++)
+    m->mus[i].F0 *= sj->strength[i];
   aswError err;
   if (ys_errorCount(c) == 0 && asw_checkModel(m, &err) != ASW_OK) {
     ys_report(c, ASW_ERR_INVALID, n, "%sthe subject's model is invalid: %s", pre, err.msg);
@@ -772,8 +867,8 @@ static void buildSubject(Loader* L, ysCtx* c, aswsSubject* sj, struct fy_node* n
 // beside the shipped model files), anything else relative to the study's directory.
 static void profilePath(char* out, size_t cap, const Loader* L, const char* name) {
   if (isShippedName(name)) {
-    int n = snprintf(out, cap, "%s/profiles/%s.yaml", L->models_dir ? L->models_dir : "engine/models",
-                     name);
+    int n = snprintf(out, cap, "%s/profiles/%s.yaml",
+                     L->models_dir ? L->models_dir : "engine/models", name);
     if (n < 0 || (size_t)n >= cap) out[0] = '\0';
   } else {
     resolvePath(out, cap, L->s->dir, name);
@@ -783,8 +878,8 @@ static void profilePath(char* out, size_t cap, const Loader* L, const char* name
 // Open the profile file named by a study's subject item n (its `profile` key) into pc (parsed
 // and validated), its path into path. Reports into the study's context and returns the
 // profile's root node, or NULL.
-static struct fy_node* openProfile(Loader* L, ysCtx* pc, struct fy_node* n, int idx,
-                                   char* path, size_t path_cap) {
+static struct fy_node* openProfile(Loader* L, ysCtx* pc, struct fy_node* n, int idx, char* path,
+                                   size_t path_cap) {
   ysCtx* c = L->c;
   char name[1024];
   ys_string(name, sizeof(name), n, "profile");
@@ -795,7 +890,8 @@ static struct fy_node* openProfile(Loader* L, ysCtx* pc, struct fy_node* n, int 
   while ((pr = fy_node_mapping_iterate(n, &it)) != NULL) {
     const char* k = fy_node_get_scalar0(fy_node_pair_key(pr));
     bool ok = false;
-    for (int j = 0; k && kProfileOverKeys[j]; j++) ok = ok || strcmp(k, kProfileOverKeys[j]) == 0;
+    for (int j = 0; k && kProfileOverKeys[j]; j++)
+      ok = ok || strcmp(k, kProfileOverKeys[j]) == 0;
     if (!ok) {
       ys_report(c, ASW_ERR_INVALID, fy_node_pair_key(pr),
                 "'/subjects/%d/%s': a subject with a profile takes its %s from the profile file; "
@@ -875,8 +971,10 @@ static void readSubjects(Loader* L, struct fy_node* root) {
         ys_string(sj->description, sizeof(sj->description), body, "description");
       }
       if (!sj->name[0]) {
-        ys_report(c, ASW_ERR_INVALID, n, "'/subjects/%d': missing required key 'name' (or a "
-                  "'profile')", i);
+        ys_report(c, ASW_ERR_INVALID, n,
+                  "'/subjects/%d': missing required key 'name' (or a "
+                  "'profile')",
+                  i);
       }
     } else {
       snprintf(sj->name, sizeof(sj->name), "reference");
@@ -891,8 +989,8 @@ static void readSubjects(Loader* L, struct fy_node* root) {
     char own[256];
     const aswModel* base;
     if (n && ys_string(own, sizeof(own), n, "model") > 0) {
-      base = getModel(L, &mc, own, NULL, ys_get(n, "model"), sj->model_name,
-                      sizeof(sj->model_name));
+      base =
+          getModel(L, &mc, own, NULL, ys_get(n, "model"), sj->model_name, sizeof(sj->model_name));
     } else if (pnode && ys_string(own, sizeof(own), pnode, "model") > 0) {
       // A model named in a profile file: a shipped name, or a path relative to that file.
       char rel[1400];
@@ -902,8 +1000,8 @@ static void readSubjects(Loader* L, struct fy_node* root) {
       } else {
         snprintf(rel, sizeof(rel), "%s", own);
       }
-      base = getModel(L, &mc, rel, NULL, ys_get(n, "profile"), sj->model_name,
-                      sizeof(sj->model_name));
+      base =
+          getModel(L, &mc, rel, NULL, ys_get(n, "profile"), sj->model_name, sizeof(sj->model_name));
     } else {
       base = getModel(L, &mc, top, hasfb ? fallback : NULL, mnode, sj->model_name,
                       sizeof(sj->model_name));
@@ -931,7 +1029,8 @@ static void readSubjects(Loader* L, struct fy_node* root) {
     for (int i = 1; i < ns; i++) {
       const aswModel* mi = &s->subjects[i].model;
       bool same = mi->nmus == m0->nmus;
-      for (int k = 0; same && k < m0->nmus; k++) same = strcmp(mi->mus[k].name, m0->mus[k].name) == 0;
+      for (int k = 0; same && k < m0->nmus; k++)
+        same = strcmp(mi->mus[k].name, m0->mus[k].name) == 0;
       if (!same) {
         ys_report(c, ASW_ERR_INVALID, ys_item(subs, i),
                   "subject '%s': its model's muscles differ from those of subject '%s' (every "
@@ -940,7 +1039,8 @@ static void readSubjects(Loader* L, struct fy_node* root) {
       }
     }
   }
-  for (int i = 0; i < mc.n; i++) free(mc.model[i]);
+  for (int i = 0; i < mc.n; i++)
+    free(mc.model[i]);
 }
 
 //------------------------------------------------------------------------------------------------
@@ -951,7 +1051,8 @@ static void readCockpit(Loader* L, struct fy_node* root) {
   struct fy_node* ck = ys_get(root, "cockpit");
   double c3[3];
   if (ys_vec3(c3, ck, "center_mm")) {
-    for (int k = 0; k < 3; k++) s->fixed[ASWS_P_CENTER_X + k] = c3[k];
+    for (int k = 0; k < 3; k++)
+      s->fixed[ASWS_P_CENTER_X + k] = c3[k];
     static const char* const comp[3] = {"center_x_mm", "center_y_mm", "center_z_mm"};
     for (int k = 0; k < 3; k++) {
       if (keyNode(ck, comp[k])) {
@@ -965,8 +1066,10 @@ static void readCockpit(Loader* L, struct fy_node* root) {
   }
   int grip = ys_enum(ck, "grip", kGripValues, 0);
   memset(s->hand_axis, 0, sizeof(s->hand_axis));
-  if (grip == 0) s->hand_axis[1] = -1;
-  else s->hand_axis[2] = -1;
+  if (grip == 0)
+    s->hand_axis[1] = -1;
+  else
+    s->hand_axis[2] = -1;
 }
 
 static void readTask(Loader* L, struct fy_node* root) {
@@ -1049,9 +1152,11 @@ static void readSampling(Loader* L, struct fy_node* root) {
   // Dimensions: the subject first (unless zipped), then one per swept parameter or zip group,
   // in parameter-table order.
   int dim_of[ASWS_NPARAM + 1];  // dimension of each parameter (index ASWS_NPARAM: subject)
-  for (int i = 0; i <= ASWS_NPARAM; i++) dim_of[i] = -1;
+  for (int i = 0; i <= ASWS_NPARAM; i++)
+    dim_of[i] = -1;
   int zip_of[ASWS_NPARAM + 1];
-  for (int i = 0; i <= ASWS_NPARAM; i++) zip_of[i] = -1;
+  for (int i = 0; i <= ASWS_NPARAM; i++)
+    zip_of[i] = -1;
   struct fy_node* zips = ys_get(sm, "zip");
   int nz = ys_count(zips);
   for (int g = 0; g < nz; g++) {
@@ -1069,11 +1174,12 @@ static void readSampling(Loader* L, struct fy_node* root) {
       int p = strcmp(name, "subject") == 0 ? ASWS_NPARAM : asws_paramIndex(name);
       if (p < 0) {
         const char* all[ASWS_NPARAM + 1];
-        for (int i = 0; i < ASWS_NPARAM; i++) all[i] = kParams[i].name;
+        for (int i = 0; i < ASWS_NPARAM; i++)
+          all[i] = kParams[i].name;
         all[ASWS_NPARAM] = "subject";
         const char* sug = ys_suggest(name, all, ASWS_NPARAM + 1);
-        ys_report(c, ASW_ERR_INVALID, it, "'/sampling/zip/%d/%d': unknown parameter '%s'%s%s%s",
-                  g, k, name, sug ? " (did you mean '" : "", sug ? sug : "", sug ? "'?)" : "");
+        ys_report(c, ASW_ERR_INVALID, it, "'/sampling/zip/%d/%d': unknown parameter '%s'%s%s%s", g,
+                  k, name, sug ? " (did you mean '" : "", sug ? sug : "", sug ? "'?)" : "");
         continue;
       }
       if (p < ASWS_NPARAM && s->swept[p] < 0) {
@@ -1112,7 +1218,8 @@ static void readSampling(Loader* L, struct fy_node* root) {
   // Subject factor.
   int fsub = addFactor(L, -1, ASWS_LIST, s->nsubjects, NULL, 0, 0);
   if (fsub < 0) return;
-  for (int i = 0; i < s->nsubjects; i++) s->factors[fsub].values[i] = i;
+  for (int i = 0; i < s->nsubjects; i++)
+    s->factors[fsub].values[i] = i;
   s->factors[fsub].lo = 0;
   s->factors[fsub].hi = s->nsubjects - 1;
 
@@ -1120,7 +1227,8 @@ static void readSampling(Loader* L, struct fy_node* root) {
   s->ndims = 0;
   int order[ASWS_NPARAM + 1];
   order[0] = ASWS_NPARAM;
-  for (int p = 0; p < ASWS_NPARAM; p++) order[p + 1] = p;
+  for (int p = 0; p < ASWS_NPARAM; p++)
+    order[p + 1] = p;
   for (int oi = 0; oi <= ASWS_NPARAM; oi++) {
     int p = order[oi];
     int f = p == ASWS_NPARAM ? fsub : s->swept[p];
@@ -1189,7 +1297,8 @@ static void readStore(Loader* L, struct fy_node* root) {
     double lo = s->fixed[ASWS_P_TURN_FROM], hi = s->fixed[ASWS_P_TURN_TO];
     for (int p = ASWS_P_TURN_FROM; p <= ASWS_P_TURN_TO; p++) {
       int f = s->swept[p];
-      double a = f >= 0 ? s->factors[f].lo : s->fixed[p], b = f >= 0 ? s->factors[f].hi : s->fixed[p];
+      double a = f >= 0 ? s->factors[f].lo : s->fixed[p],
+             b = f >= 0 ? s->factors[f].hi : s->fixed[p];
       if (a < lo) lo = a;
       if (b > hi) hi = b;
       if (a > hi) hi = a;
@@ -1215,12 +1324,14 @@ static void readStore(Loader* L, struct fy_node* root) {
     }
     double nb = ceil((s->bin_to - s->bin_from) / s->bin_step - 1e-9);
     if (nb > 100000) {
-      ys_report(c, ASW_ERR_RANGE, ys_get(st, "bin_deg"), "'/store/bin_deg' gives %.0f bins (at most 100000)", nb);
+      ys_report(c, ASW_ERR_RANGE, ys_get(st, "bin_deg"),
+                "'/store/bin_deg' gives %.0f bins (at most 100000)", nb);
       return;
     }
     s->nbins = nb < 1 ? 1 : (int)nb;
   } else if (ys_has(st, "bin_deg") || ys_has(st, "bin_from_deg") || ys_has(st, "bin_to_deg")) {
-    ys_report(c, ASW_ERR_INVALID, st, "'/store': bin_deg, bin_from_deg and bin_to_deg apply to envelope: binned only");
+    ys_report(c, ASW_ERR_INVALID, st,
+              "'/store': bin_deg, bin_from_deg and bin_to_deg apply to envelope: binned only");
   }
   double per_case = 4.0 * s->nmus * (s->envelope == ASWS_ENV_FRAMES ? s->fmax : s->nbins);
   if (per_case > 64.0 * 1024 * 1024) {
@@ -1252,7 +1363,8 @@ static void checkTurnWithCsv(Loader* L) {
 static void defaults(aswsStudy* s) {
   aswCockpit ck;
   asw_defaultCockpit(&ck);
-  for (int k = 0; k < 3; k++) s->fixed[ASWS_P_CENTER_X + k] = aswu_toMm(ck.center[k]);
+  for (int k = 0; k < 3; k++)
+    s->fixed[ASWS_P_CENTER_X + k] = aswu_toMm(ck.center[k]);
   s->fixed[ASWS_P_TILT] = aswu_toDeg(ck.tilt);
   s->fixed[ASWS_P_RADIUS] = aswu_toMm(ck.radius);
   s->fixed[ASWS_P_KNOB_ANGLE] = aswu_toDeg(ck.knob_angle);
@@ -1261,7 +1373,8 @@ static void defaults(aswsStudy* s) {
   s->fixed[ASWS_P_TURN_FROM] = 0;
   s->fixed[ASWS_P_TURN_TO] = 180;
   s->fixed[ASWS_P_DURATION] = 8;
-  for (int p = 0; p < ASWS_NPARAM; p++) s->swept[p] = -1;
+  for (int p = 0; p < ASWS_NPARAM; p++)
+    s->swept[p] = -1;
 }
 
 //------------------------------------------------------------------------------------------------
@@ -1288,9 +1401,9 @@ static void readGeometry(Loader* L, struct fy_node* root) {
       aswsSubject* sj = &s->subjects[i];
       // aswg_knobPathShare expects the arm-frame envelope for either side (reach.h), so the
       // envelope is built for ASW_RIGHT whatever the subject's side.
-      aswStatus st = aswg_reachEnvelopeSide(&sj->reach, &sj->model, (size_t)s->reach_samples,
-                                            s->reach_kind, ASWG_REACH_DEFAULT_ALPHA, ASW_RIGHT,
-                                            &err);
+      aswStatus st =
+          aswg_reachEnvelopeSide(&sj->reach, &sj->model, (size_t)s->reach_samples, s->reach_kind,
+                                 ASWG_REACH_DEFAULT_ALPHA, ASW_RIGHT, &err);
       if (st != ASW_OK) {
         ys_report(c, st == ASW_ERR_NOMEM ? ASW_ERR_NOMEM : ASW_ERR_INVALID,
                   keyNode(g, "reach_filter"), "subject '%s': cannot build its reach envelope: %s",
@@ -1305,8 +1418,8 @@ static void readGeometry(Loader* L, struct fy_node* root) {
     aswStatus st = aswg_meshLoad(&mesh, s->cockpit_mesh, s->mesh_scale, &err);
     if (st != ASW_OK) {
       ys_report(c, st == ASW_ERR_IO ? ASW_ERR_IO : ASW_ERR_INVALID, ys_get(g, "cockpit_mesh"),
-                "'/geometry/cockpit_mesh': cannot use the cockpit mesh '%s':\n%s",
-                s->cockpit_mesh, err.msg[0] ? err.msg : asw_strerror(st));
+                "'/geometry/cockpit_mesh': cannot use the cockpit mesh '%s':\n%s", s->cockpit_mesh,
+                err.msg[0] ? err.msg : asw_strerror(st));
       return;
     }
     aswgPart part = {mesh, s->cockpit_mesh, ASWG_PART_FIXED};
@@ -1376,7 +1489,8 @@ static void canonicalHash(struct fy_node* root, char out[65]) {
   }
   unsigned char d[32];
   asws_sha256Final(&h, d);
-  for (int i = 0; i < 32; i++) snprintf(out + 2 * i, 3, "%02x", d[i]);
+  for (int i = 0; i < 32; i++)
+    snprintf(out + 2 * i, 3, "%02x", d[i]);
 }
 
 static aswStatus loadParsed(ysCtx* c, aswsStudy* s, const char* models_dir) {
@@ -1413,7 +1527,8 @@ static aswStatus loadParsed(ysCtx* c, aswsStudy* s, const char* models_dir) {
   asws_selectOutputs(s);
   unsigned char d[32];
   asws_sha256Final(&L.inputs, d);
-  for (int i = 0; i < 32; i++) snprintf(s->inputs_sha256 + 2 * i, 3, "%02x", d[i]);
+  for (int i = 0; i < 32; i++)
+    snprintf(s->inputs_sha256 + 2 * i, 3, "%02x", d[i]);
   return ASW_OK;
 }
 
@@ -1480,11 +1595,14 @@ aswStatus asws_loadStudy(aswsStudy* s, const char* path, const char* models_dir,
 
 void asws_freeStudy(aswsStudy* s) {
   if (!s) return;
-  for (int i = 0; i < s->nfactors; i++) free(s->factors[i].values);
-  for (int i = 0; i < s->nsubjects && s->subjects; i++) aswg_envelopeFree(s->subjects[i].reach);
+  for (int i = 0; i < s->nfactors; i++)
+    free(s->factors[i].values);
+  for (int i = 0; i < s->nsubjects && s->subjects; i++)
+    aswg_envelopeFree(s->subjects[i].reach);
   aswg_clearanceFree(s->clearance);
   free(s->subjects);
-  for (int i = 0; i < s->ninputs; i++) free(s->inputs[i]);
+  for (int i = 0; i < s->ninputs; i++)
+    free(s->inputs[i]);
   free(s->inputs);
   free(s->text);
   asw_profileFree(&s->csv_profile);
@@ -1610,7 +1728,8 @@ aswStatus asws_loadProfile(aswsSubject* out, const char* arg, const char* models
     return ASW_ERR_INVALID;
   }
   char text[2200];
-  size_t k = (size_t)snprintf(text, sizeof(text), "study: subject\nmodel: corrected\nsubjects:\n  - profile: '");
+  size_t k = (size_t)snprintf(text, sizeof(text),
+                              "study: subject\nmodel: corrected\nsubjects:\n  - profile: '");
   for (size_t i = 0; i < n && k + 4 < sizeof(text); i++) {
     if (arg[i] == '\'') text[k++] = '\'';  // YAML single-quoted: '' is a quote
     text[k++] = arg[i];

@@ -3,9 +3,9 @@
 // Prefix asws_ (the study runner's family). A study file (docs/study-format.md) names a model,
 // a steering task, cockpit parameters (each fixed or swept), subject profiles, how the cases are
 // formed and what to store. asws_loadStudy() validates it (file:line:col messages through
-// engine/include/armsweep_yaml.h) and builds an aswsStudy: the expanded case set is never materialised;
-// asws_caseParams() gives the parameters of any case index directly, so memory does not grow
-// with the number of cases.
+// engine/include/armsweep_yaml.h) and builds an aswsStudy: the expanded case set is never
+// materialised; asws_caseParams() gives the parameters of any case index directly, so memory does
+// not grow with the number of cases.
 //
 // asws_run() runs a study into a run directory (docs/hdf5.md): immutable shard files, a
 // manifest, and results.h5 (virtual datasets over the shards). Cases run in parallel with
@@ -35,7 +35,7 @@ typedef struct aswsParamDef_ {
   const char* desc;   // long name
   const char* plain;  // plain name (reports)
   const char* plain_unit;
-  int decimals;       // shown in reports
+  int decimals;  // shown in reports
 } aswsParamDef;
 
 // The parameter table (ASWS_NPARAM entries, in the order above).
@@ -47,16 +47,17 @@ int asws_paramIndex(const char* name);
 //------------------------------------------------------------------------------------------------
 // Case status (per case; 0 = not run). Failed cases (>= ASWS_CASE_OUT_OF_REACH) are complete.
 
-#define ASWS_CASE_STATUS_LIST(X)                                             \
-  X(ASWS_CASE_NOT_RUN, 0, "not run")                                         \
-  X(ASWS_CASE_OK, 1, "ok")                                                   \
-  X(ASWS_CASE_JOINT_LIMIT, 2, "joint limit exceeded")                        \
-  X(ASWS_CASE_OVER_CAPACITY, 3, "over capacity")                             \
-  X(ASWS_CASE_OUT_OF_REACH, 4, "knob out of reach")                          \
-  X(ASWS_CASE_NO_CONVERGENCE, 5, "did not converge")                         \
+#define ASWS_CASE_STATUS_LIST(X)                      \
+  X(ASWS_CASE_NOT_RUN, 0, "not run")                  \
+  X(ASWS_CASE_OK, 1, "ok")                            \
+  X(ASWS_CASE_JOINT_LIMIT, 2, "joint limit exceeded") \
+  X(ASWS_CASE_OVER_CAPACITY, 3, "over capacity")      \
+  X(ASWS_CASE_OUT_OF_REACH, 4, "knob out of reach")   \
+  X(ASWS_CASE_NO_CONVERGENCE, 5, "did not converge")  \
   X(ASWS_CASE_ERROR, 6, "error")
 
 typedef enum aswsCaseStatus_ {
+
 #define ASWS_X_ENUM(name, val, msg) name = (val),
   ASWS_CASE_STATUS_LIST(ASWS_X_ENUM)
 #undef ASWS_X_ENUM
@@ -67,22 +68,25 @@ const char* asws_caseStatusName(int s);
 
 // Per-case output descriptors (the list is ASWS_OUTPUT_LIST, schema.h).
 typedef struct aswsOutput_ {
-  const char* path;       // dataset path, e.g. "/metrics/H_peak"
+  const char* path;  // dataset path, e.g. "/metrics/H_peak"
   aswsType type;
-  int dims;               // ASWS_D_*
+  int dims;  // ASWS_D_*
   const char* units;
   const char* long_name;
-  int param;              // parameter index for the parameter columns, else -1
-  int when;               // ASWS_WHEN_*
-  int id;                 // ASWS_OUT_*
+  int param;  // parameter index for the parameter columns, else -1
+  int when;   // ASWS_WHEN_*
+  int id;     // ASWS_OUT_*
 } aswsOutput;
 
 //------------------------------------------------------------------------------------------------
 // A loaded study.
 
 enum { ASWS_LIST = 0, ASWS_RANGE = 1, ASWS_LINSPACE = 2, ASWS_INTERVAL = 3 };
+
 enum { ASWS_PRODUCT = 0, ASWS_LHS = 1 };
+
 enum { ASWS_ENV_NONE = 0, ASWS_ENV_FRAMES = 1, ASWS_ENV_BINNED = 2 };
+
 enum { ASWS_MAXSUBJECT = 64, ASWS_MAXDIM = ASWS_NPARAM + 1, ASWS_MAXLEVELS = 1000000 };
 
 // One swept quantity: a parameter, or the subject (param = -1, levels 0..nsubject-1).
@@ -106,13 +110,13 @@ typedef struct aswsSubject_ {
   char description[160];
   char model_name[256];  // as written (or the fallback used)
   aswSide side;
-  double stature, body_mass;     // [m], [kg]; 0 = the model's own subject
-  double strength[ASW_MAXMUS];   // effective factor on F0 per muscle (clinical x measured)
-  double strength_sd;            // relative SD of the strength factors (the profile's source)
-  double strength_spared;        // strength of spared muscles (1, or the ISNCSCI default)
-  int isncsci_level;             // ASW_ROOT_C5..T1 for a subject given by ISNCSCI, else 0
-  double key_grades[5];          // its key-muscle grades C5..T1 (ISNCSCI subjects)
-  aswModel model;                // the subject's model: loaded, scaled, overridden, checked
+  double stature, body_mass;    // [m], [kg]; 0 = the model's own subject
+  double strength[ASW_MAXMUS];  // effective factor on F0 per muscle (clinical x measured)
+  double strength_sd;           // relative SD of the strength factors (the profile's source)
+  double strength_spared;       // strength of spared muscles (1, or the ISNCSCI default)
+  int isncsci_level;            // ASW_ROOT_C5..T1 for a subject given by ISNCSCI, else 0
+  double key_grades[5];         // its key-muscle grades C5..T1 (ISNCSCI subjects)
+  aswModel model;               // the subject's model: loaded, scaled, overridden, checked
   // Reach envelope of the grip point (geometry: reach_filter), arm frame; NULL when not built.
   // Built once at load, read-only afterwards (shared by the threads), freed with the study.
   struct aswgEnvelope_* reach;
@@ -133,7 +137,7 @@ typedef struct aswsStudy_ {
   char dir[1024];   // directory that relative paths in the file resolve against
   char* text;       // the file verbatim (owned), len bytes, NUL-terminated
   size_t len;
-  char sha256[65];         // SHA-256 of text, lowercase hex
+  char sha256[65];  // SHA-256 of text, lowercase hex
   // SHA-256 of the parsed document in a normal form (each top-level key but run_limits, as
   // one-line JSON: comments, layout and quoting do not count; docs/study-format.md). A resume
   // compares this one, so an edit of comments alone continues the run.
@@ -145,7 +149,7 @@ typedef struct aswsStudy_ {
   // run_limits (docs/study-format.md): what `armsweep run` starts without --yes; 0: defaults.
   double limit_time_h, limit_disk_gb;
   uint64_t seed;
-  char model_note[256];    // "" or a note that a fallback model is used
+  char model_note[256];  // "" or a note that a fallback model is used
 
   // Parameters: fixed values (file units) and which factor sweeps each (-1: fixed).
   double fixed[ASWS_NPARAM];
@@ -161,41 +165,41 @@ typedef struct aswsStudy_ {
   // Task.
   int use_csv;
   char csv_path[1024];
-  double smooth;              // [s] (CSV)
-  aswProfile csv_profile;     // loaded CSV profile (owned)
-  double rate;                // [Hz]
+  double smooth;           // [s] (CSV)
+  aswProfile csv_profile;  // loaded CSV profile (owned)
+  double rate;             // [Hz]
   aswKnobMode knob_mode;
   aswCriterion criterion;
-  int capacity;               // compute the steering capacity
-  int capacity_low;           // ... and at median - 1 SD strength (some subject has sd > 0)
-  double hand_axis[3];        // grip: hand axis (fist / palm)
+  int capacity;         // compute the steering capacity
+  int capacity_low;     // ... and at median - 1 SD strength (some subject has sd > 0)
+  double hand_axis[3];  // grip: hand axis (fist / palm)
 
   // Subjects (one model each, built once, shared read-only by all threads).
   int nsubjects;
-  aswsSubject* subjects;      // [nsubjects] (owned)
-  int nmus;                   // muscles (the same in every subject's model)
+  aswsSubject* subjects;  // [nsubjects] (owned)
+  int nmus;               // muscles (the same in every subject's model)
   char muscle_names[ASW_MAXMUS][48];
 
   // Geometry (the `geometry:` map, docs/study-format.md).
-  int reach_filter;           // test each case's knob path against the subject's envelope
-  long reach_samples;         // joint-space samples of each envelope
-  int reach_kind;             // ASWG_ALPHA or ASWG_HULL
-  double reach_margin;        // knob points this close to the envelope count as inside [m];
-                              // < 0: aswg_reachDefaultMargin of each subject's model
-  int run_filtered;           // run cases whose knob path leaves the envelope anyway
-  char cockpit_mesh[1024];    // "" or the resolved path of the cockpit mesh (FIXED part)
-  double mesh_scale;          // file unit -> m
+  int reach_filter;         // test each case's knob path against the subject's envelope
+  long reach_samples;       // joint-space samples of each envelope
+  int reach_kind;           // ASWG_ALPHA or ASWG_HULL
+  double reach_margin;      // knob points this close to the envelope count as inside [m];
+                            // < 0: aswg_reachDefaultMargin of each subject's model
+  int run_filtered;         // run cases whose knob path leaves the envelope anyway
+  char cockpit_mesh[1024];  // "" or the resolved path of the cockpit mesh (FIXED part)
+  double mesh_scale;        // file unit -> m
   // Clearance handle of the cockpit mesh (FIXED parts only; each case adds its own rim, see
   // caserun.c). NULL without a cockpit mesh. Read-only after load, freed with the study.
   struct aswgClearance_* clearance;
 
   // Storage.
-  int envelope;               // ASWS_ENV_*
+  int envelope;                       // ASWS_ENV_*
   double bin_from, bin_to, bin_step;  // [deg] (binned)
   int nbins;
-  int fmax;                   // largest frame count of any case
-  int shard_cases;            // 0 = automatic
-  int compression;            // deflate level 0-9
+  int fmax;         // largest frame count of any case
+  int shard_cases;  // 0 = automatic
+  int compression;  // deflate level 0-9
 
   // The per-case outputs of this study (asws_selectOutputs, at load): the entries of the output
   // table that apply (the envelope and clearance datasets only when stored), and the position of
@@ -271,8 +275,8 @@ size_t asws_outputInner(const aswsStudy* s, const aswsOutput* o);
 // A case record: one contiguous buffer, output by output.
 typedef struct aswsRecord_ {
   int nout;
-  size_t off[64];   // byte offset of each output in buf
-  size_t bytes;     // total bytes per case
+  size_t off[64];  // byte offset of each output in buf
+  size_t bytes;    // total bytes per case
   unsigned char* buf;
 } aswsRecord;
 
@@ -333,21 +337,22 @@ int asws_outputIndex(const aswsStudy* s, const char* path);
 // on a loaded machine). `run` times a sample of cases only when the bound could exceed the time
 // limit.
 #define ASWS_FRAME_COST_BOUND 2e-3
+
 // What `run` starts without --yes (the study's run_limits change them).
 enum { ASWS_DEFAULT_TIME_H = 72, ASWS_DEFAULT_DISK_GB = 500 };
 
 typedef struct aswsEstimate_ {
-  int64_t cases;             // cases to compute
+  int64_t cases;  // cases to compute
   int64_t shard_cases, nshards;
   int threads;
-  double record_bytes;       // bytes of one case record in memory
-  double frames_per_case;    // mean frames
-  int sampled;               // cases timed (0: the figures are upper bounds)
+  double record_bytes;             // bytes of one case record in memory
+  double frames_per_case;          // mean frames
+  int sampled;                     // cases timed (0: the figures are upper bounds)
   double s_per_case, s_per_frame;  // measured on one thread (sampled)
-  double time_s;             // computing time on `threads` threads
-  double bytes_per_case;     // stored per case (compressed when sampled)
-  double disk_bytes;         // shards of these cases, with their HDF5 metadata
-  double memory_bytes;       // peak resident memory of the run
+  double time_s;                   // computing time on `threads` threads
+  double bytes_per_case;           // stored per case (compressed when sampled)
+  double disk_bytes;               // shards of these cases, with their HDF5 metadata
+  double memory_bytes;             // peak resident memory of the run
 } aswsEstimate;
 
 // The automatic shard size (docs/hdf5.md): the smallest power of two >= 8 giving at most 32
@@ -376,18 +381,18 @@ enum { ASWS_PROGRESS_AUTO = 0, ASWS_PROGRESS_BAR, ASWS_PROGRESS_PLAIN, ASWS_PROG
 
 typedef struct aswsRunOptions_ {
   const char* out_dir;
-  int threads;            // <= 0: all cores
-  int resume_only;        // --resume: the study comes from OUT/study.yaml
-  int force;              // continue a run whose study changed
-  int shard_cases;        // > 0: override the automatic shard size (first run only)
-  int progress;           // ASWS_PROGRESS_*
+  int threads;               // <= 0: all cores
+  int resume_only;           // --resume: the study comes from OUT/study.yaml
+  int force;                 // continue a run whose study changed
+  int shard_cases;           // > 0: override the automatic shard size (first run only)
+  int progress;              // ASWS_PROGRESS_*
   double progress_interval;  // seconds between plain lines (<= 0: 60)
-  int64_t case_limit;     // > 0: run only cases [0, case_limit) (benchmarks)
+  int64_t case_limit;        // > 0: run only cases [0, case_limit) (benchmarks)
   // Nullable: set (to the signal number) by the caller's signal handler to stop the run: no new
   // cases, those in flight finished and written, exit 128 + signal. The library installs no
   // handler (the command line does, before any file exists).
   const volatile sig_atomic_t* stop;
-  int yes;                // start even when the estimate exceeds a limit (asws_checkLimits)
+  int yes;  // start even when the estimate exceeds a limit (asws_checkLimits)
   const char* command_line;
 } aswsRunOptions;
 
@@ -398,9 +403,9 @@ typedef struct aswsRunReport_ {
   double write_cpu_s;                      // the writer thread's CPU time writing shards
   int signal;                              // signal that interrupted the run (0: none)
   int64_t status_count[ASWS_NCASE_STATUS];
-  int64_t filtered;                        // cases filtered by the reach envelope (not run)
-  char msg[1024];                          // error message (on failure)
-  char warn[512];                          // warning for the user (resumed by another build)
+  int64_t filtered;  // cases filtered by the reach envelope (not run)
+  char msg[1024];    // error message (on failure)
+  char warn[512];    // warning for the user (resumed by another build)
 } aswsRunReport;
 
 // The rate of a run for its ETA: cases per second over a recent window (a quarter of the time
@@ -408,6 +413,7 @@ typedef struct aswsRunReport_ {
 // slow average started on the first second: the cost of a case drifts over a sweep, and the
 // first cases may be cheap ones.
 enum { ASWS_RATE_SAMPLES = 256 };
+
 typedef struct aswsRateWindow_ {
   double t[ASWS_RATE_SAMPLES];   // [s]
   int64_t n[ASWS_RATE_SAMPLES];  // cases done by then

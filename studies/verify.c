@@ -9,8 +9,6 @@
 // portable code of studies/sha256.c that hashes the small study texts).
 #include "verify.h"
 
-#include "screen.h"
-
 #include <cjson/cJSON.h>
 #include <dirent.h>
 #include <errno.h>
@@ -23,6 +21,8 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
+
+#include "screen.h"
 
 enum { kMaxManifest = 1 << 20, kMaxLine = 4096 };
 
@@ -92,8 +92,7 @@ static int isHex64(const char* s) {
 
 static int readColumns(const cJSON* arr, aswsColumns* cols, char* msg, size_t cap) {
   memset(cols, 0, sizeof(*cols));
-  if (!cJSON_IsArray(arr) || cJSON_GetArraySize(arr) < 1 ||
-      cJSON_GetArraySize(arr) > ASWS_MAXCOL) {
+  if (!cJSON_IsArray(arr) || cJSON_GetArraySize(arr) < 1 || cJSON_GetArraySize(arr) > ASWS_MAXCOL) {
     snprintf(msg, cap, "'outputs' is not a list of 1 to %d columns", ASWS_MAXCOL);
     return -1;
   }
@@ -144,12 +143,16 @@ int asws_readManifest(const char* dir, aswsManifest* m, char* msg, size_t cap) {
   char fmt[32] = "";
   int64_t v = 0;
   const char* bad = NULL;
-  if (!cJSON_IsObject(j)) bad = "not a JSON object";
+  if (!cJSON_IsObject(j))
+    bad = "not a JSON object";
   else if (jstrCopy(j, "format", fmt, sizeof(fmt)) != 0 || strcmp(fmt, "armsweep-run") != 0)
     bad = "format is not armsweep-run";
-  else if (jint(j, "format_version", 1, 2, &v) != 0) bad = "format_version is not 1 or 2";
-  else if (jint(j, "n_cases", 0, (int64_t)1 << 40, &m->ncases) != 0) bad = "bad n_cases";
-  else if (jint(j, "shard_cases", 1, 1000000, &m->shard_cases) != 0) bad = "bad shard_cases";
+  else if (jint(j, "format_version", 1, 2, &v) != 0)
+    bad = "format_version is not 1 or 2";
+  else if (jint(j, "n_cases", 0, (int64_t)1 << 40, &m->ncases) != 0)
+    bad = "bad n_cases";
+  else if (jint(j, "shard_cases", 1, 1000000, &m->shard_cases) != 0)
+    bad = "bad shard_cases";
   else if (jint(j, "n_shards", 0, (int64_t)1 << 40, &m->nshards) != 0 ||
            m->nshards != (m->ncases + m->shard_cases - 1) / m->shard_cases)
     bad = "n_shards does not follow from n_cases and shard_cases";
@@ -218,7 +221,8 @@ int asws_fileDigest(const char* path, int64_t* bytes, char hex[65], char* msg, s
   unsigned char d[EVP_MAX_MD_SIZE];
   unsigned int dn = 0;
   if (rc == 0 && EVP_DigestFinal_ex(ctx, d, &dn) == 1 && dn == 32) {
-    for (int i = 0; i < 32; i++) snprintf(hex + 2 * i, 3, "%02x", d[i]);
+    for (int i = 0; i < 32; i++)
+      snprintf(hex + 2 * i, 3, "%02x", d[i]);
   } else if (rc == 0) {
     snprintf(msg, cap, "cannot hash '%s'", path);
     rc = -1;
@@ -386,10 +390,13 @@ static int64_t shardIndexOf(const char* name, int* tmp) {
   const char* p = name + 6;
   int64_t v = 0;
   int nd = 0;
-  while (*p >= '0' && *p <= '9' && nd < 13) v = v * 10 + (*p++ - '0'), nd++;
+  while (*p >= '0' && *p <= '9' && nd < 13)
+    v = v * 10 + (*p++ - '0'), nd++;
   if (nd < 6 || strncmp(p, ".h5", 3) != 0) return -1;
-  if (strcmp(p + 3, ".tmp") == 0) *tmp = 1;
-  else if (p[3] != '\0') return -1;
+  if (strcmp(p + 3, ".tmp") == 0)
+    *tmp = 1;
+  else if (p[3] != '\0')
+    return -1;
   char canon[64];
   asws_shardName(canon, sizeof(canon), v);
   return strncmp(canon + 7, name, strlen(canon) - 7) == 0 ? v : -1;  // no other spellings
@@ -435,13 +442,15 @@ static int childCheck(const char* path, const void* arg, char* msg, size_t cap) 
   const ShardCheck* c = arg;
   aswsShardInfo info;
   return asws_h5CheckShard(path, c->cols, c->index, c->first, c->count, c->canon, c->text_sha,
-                           c->level, &info, msg, cap) == 0 ? 0 : 1;
+                           c->level, &info, msg, cap) == 0
+             ? 0
+             : 1;
 }
 
-int asws_checkShardScreened(const char* path, const aswsColumns* cols, int64_t index,
-                            int64_t first, int64_t count, const char* canon, const char* text_sha,
-                            int level, const struct aswsScreenOpt_* o, aswsShardInfo* info,
-                            char* msg, size_t cap) {
+int asws_checkShardScreened(const char* path, const aswsColumns* cols, int64_t index, int64_t first,
+                            int64_t count, const char* canon, const char* text_sha, int level,
+                            const struct aswsScreenOpt_* o, aswsShardInfo* info, char* msg,
+                            size_t cap) {
   ShardCheck c = {cols, index, first, count, canon, text_sha, level};
   aswsScreenOpt dflt;
   if (!o) {
@@ -450,8 +459,7 @@ int asws_checkShardScreened(const char* path, const aswsColumns* cols, int64_t i
   }
   memset(info, 0, sizeof(*info));
   if (asws_screen(path, childCheck, &c, o, msg, cap) != 0) return -1;
-  return asws_h5CheckShard(path, cols, index, first, count, canon, text_sha, level, info, msg,
-                           cap);
+  return asws_h5CheckShard(path, cols, index, first, count, canon, text_sha, level, info, msg, cap);
 }
 
 int asws_runLockHeld(const char* dir, char* owner, size_t cap) {
@@ -537,14 +545,13 @@ static void checkShard(const char* dir, const aswsManifest* m, int level, int pr
   if (level >= 0) {
     aswsShardInfo info;
     // Bytes a record vouches for are the writer's; others are read in a child first.
-    const int rd = s->recorded
-                       ? asws_h5CheckShard(path, &m->cols, s->index, s->index * m->shard_cases,
-                                           s->count, m->canon_sha256, m->study_sha256, level,
-                                           &info, msg, sizeof(msg))
-                       : asws_checkShardScreened(path, &m->cols, s->index,
-                                                 s->index * m->shard_cases, s->count,
-                                                 m->canon_sha256, m->study_sha256, level, NULL,
-                                                 &info, msg, sizeof(msg));
+    const int rd =
+        s->recorded
+            ? asws_h5CheckShard(path, &m->cols, s->index, s->index * m->shard_cases, s->count,
+                                m->canon_sha256, m->study_sha256, level, &info, msg, sizeof(msg))
+            : asws_checkShardScreened(path, &m->cols, s->index, s->index * m->shard_cases, s->count,
+                                      m->canon_sha256, m->study_sha256, level, NULL, &info, msg,
+                                      sizeof(msg));
     if (rd != 0) {
       s->state = ASWS_SH_DAMAGED;
       snprintf(s->why, sizeof(s->why), "%.399s", msg);
@@ -639,7 +646,8 @@ int asws_checkRun(const char* dir, int level, aswsRunCheck* rc, char* msg, size_
     rc->count[s->state]++;
     if (s->state == ASWS_SH_COMPLETE || s->state == ASWS_SH_PARTIAL ||
         s->state == ASWS_SH_UNRECORDED) {
-      for (int j = 0; j < ASWS_NCASE_STATUS; j++) rc->status[j] += s->pub.status[j];
+      for (int j = 0; j < ASWS_NCASE_STATUS; j++)
+        rc->status[j] += s->pub.status[j];
       rc->filtered += s->pub.filtered;
     }
   }
@@ -657,7 +665,8 @@ void asws_freeRunCheck(aswsRunCheck* rc) {
 
 int64_t asws_runCheckDone(const aswsRunCheck* rc) {
   int64_t d = 0;
-  for (int i = 1; i < ASWS_NCASE_STATUS; i++) d += rc->status[i];
+  for (int i = 1; i < ASWS_NCASE_STATUS; i++)
+    d += rc->status[i];
   return d;
 }
 
@@ -673,12 +682,12 @@ int asws_runCheckComplete(const aswsRunCheck* rc) {
 int asws_runCheckSummary(const aswsRunCheck* rc, char* out, size_t cap) {
   size_t len = 0;
   out[0] = '\0';
-#define ADD(...)                                                     \
-  do {                                                               \
-    if (len < cap) {                                                 \
-      int w_ = snprintf(out + len, cap - len, __VA_ARGS__);          \
+#define ADD(...)                                                              \
+  do {                                                                        \
+    if (len < cap) {                                                          \
+      int w_ = snprintf(out + len, cap - len, __VA_ARGS__);                   \
       if (w_ > 0) len += (size_t)w_ < cap - len ? (size_t)w_ : cap - len - 1; \
-    }                                                                \
+    }                                                                         \
   } while (0)
   static const int kinds[] = {ASWS_SH_DELETED, ASWS_SH_DAMAGED, ASWS_SH_PARTIAL};
   static const char* const words[] = {"deleted", "damaged", "partial"};
@@ -710,8 +719,8 @@ int asws_runCheckSummary(const aswsRunCheck* rc, char* out, size_t cap) {
 }
 
 int64_t asws_runCheckReadable(const aswsRunCheck* rc, int64_t** index, int64_t** count) {
-  int64_t n = rc->count[ASWS_SH_COMPLETE] + rc->count[ASWS_SH_PARTIAL] +
-              rc->count[ASWS_SH_UNRECORDED];
+  int64_t n =
+      rc->count[ASWS_SH_COMPLETE] + rc->count[ASWS_SH_PARTIAL] + rc->count[ASWS_SH_UNRECORDED];
   *index = malloc(sizeof(int64_t) * (size_t)(n + 1));
   *count = malloc(sizeof(int64_t) * (size_t)(n + 1));
   if (!*index || !*count) {
@@ -730,8 +739,8 @@ int64_t asws_runCheckReadable(const aswsRunCheck* rc, int64_t** index, int64_t**
   return w;
 }
 
-int asws_readDecision(const aswsRunCheck* rc, const char* dir, int partial, char* note,
-                      size_t ncap, char* msg, size_t cap) {
+int asws_readDecision(const aswsRunCheck* rc, const char* dir, int partial, char* note, size_t ncap,
+                      char* msg, size_t cap) {
   note[0] = msg[0] = '\0';
   if (asws_runCheckComplete(rc)) return 0;
   char sum[1600];
@@ -740,8 +749,8 @@ int asws_readDecision(const aswsRunCheck* rc, const char* dir, int partial, char
   if (!rc->results_ok) {
     // The tables and names come from results.h5: nothing is read around a damaged one.
     snprintf(msg, cap,
-             "'%s': %s: it cannot be read; a resume (armsweep run --resume %s) rebuilds it",
-             dir, rc->results_why, dir);
+             "'%s': %s: it cannot be read; a resume (armsweep run --resume %s) rebuilds it", dir,
+             rc->results_why, dir);
     return 2;
   }
   if (!partial) {

@@ -58,10 +58,10 @@ struct aswsScreenOpt_;
 
 // asws_h5CheckShard on a shard no record vouches for: first in a child process (studies/screen.h,
 // o NULL: the defaults), then here. Returns 0 (info filled) or -1 with msg.
-int asws_checkShardScreened(const char* path, const aswsColumns* cols, int64_t index,
-                            int64_t first, int64_t count, const char* canon, const char* text_sha,
-                            int level, const struct aswsScreenOpt_* o, aswsShardInfo* info,
-                            char* msg, size_t cap);
+int asws_checkShardScreened(const char* path, const aswsColumns* cols, int64_t index, int64_t first,
+                            int64_t count, const char* canon, const char* text_sha, int level,
+                            const struct aswsScreenOpt_* o, aswsShardInfo* info, char* msg,
+                            size_t cap);
 
 // What asws_checkRun found for one shard.
 enum {
@@ -76,26 +76,26 @@ enum {
 
 typedef struct aswsShardState_ {
   int64_t index, count;
-  int state;           // ASWS_SH_*
-  int recorded;        // has a record (pub)
+  int state;     // ASWS_SH_*
+  int recorded;  // has a record (pub)
   aswsPub pub;
-  char why[400];       // what is wrong (DELETED, DAMAGED, UNRECORDED)
+  char why[400];  // what is wrong (DELETED, DAMAGED, UNRECORDED)
 } aswsShardState;
 
 typedef struct aswsRunCheck_ {
   aswsManifest m;
-  int64_t n;               // shards listed in st: recorded or present, ascending index
+  int64_t n;  // shards listed in st: recorded or present, ascending index
   aswsShardState* st;
-  int64_t count[5];        // shards per ASWS_SH_* state
-  int64_t not_written;     // shards neither recorded nor present
-  int64_t tmp;             // unfinished .tmp files
+  int64_t count[5];                   // shards per ASWS_SH_* state
+  int64_t not_written;                // shards neither recorded nor present
+  int64_t tmp;                        // unfinished .tmp files
   int64_t status[ASWS_NCASE_STATUS];  // cases per status over COMPLETE and PARTIAL shards
   int64_t filtered;
-  int64_t crc_bad;         // cases with a wrong CRC-32 (level ASWS_CHECK_CRC)
-  int results_ok;          // results.h5 exists and matches its record
+  int64_t crc_bad;  // cases with a wrong CRC-32 (level ASWS_CHECK_CRC)
+  int results_ok;   // results.h5 exists and matches its record
   char results_why[300];
-  int running;             // the run's lock is held: an armsweep is running in it
-  char lock_owner[300];    // what the lock file says ("pid 123 on host since ...")
+  int running;           // the run's lock is held: an armsweep is running in it
+  char lock_owner[300];  // what the lock file says ("pid 123 on host since ...")
 } aswsRunCheck;
 
 // Check run directory dir: manifest, records, and every recorded or present shard: size and
@@ -110,8 +110,8 @@ void asws_freeRunCheck(aswsRunCheck* rc);
 // Whether a reader may go on with what it found: 0 when the run is complete (note = "") or
 // when partial is set and results.h5 is sound (note = the partial reading, in words, for the
 // first line of every output); 2 with msg naming what is damaged or missing, and what to do.
-int asws_readDecision(const aswsRunCheck* rc, const char* dir, int partial, char* note,
-                      size_t ncap, char* msg, size_t cap);
+int asws_readDecision(const aswsRunCheck* rc, const char* dir, int partial, char* note, size_t ncap,
+                      char* msg, size_t cap);
 
 // Cases done (status != 0) over the shards that passed.
 int64_t asws_runCheckDone(const aswsRunCheck* rc);

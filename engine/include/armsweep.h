@@ -31,18 +31,19 @@ typedef double aswNum;
 //------------------------------------------------------------------------------------------------
 // Status codes (X-macro: name, value, message)
 
-#define ASW_STATUS_LIST(X)                                      \
-  X(ASW_OK, 0, "success")                                       \
-  X(ASW_ERR_NOMEM, -1, "out of memory")                         \
-  X(ASW_ERR_IO, -2, "cannot read or write a file")              \
-  X(ASW_ERR_PARSE, -3, "malformed input file")                  \
-  X(ASW_ERR_INVALID, -4, "invalid value")                       \
-  X(ASW_ERR_RANGE, -5, "value out of the allowed range")        \
-  X(ASW_ERR_UNSUPPORTED, -6, "unsupported request")             \
-  X(ASW_ERR_NUMERIC, -7, "numerical failure")                   \
+#define ASW_STATUS_LIST(X)                               \
+  X(ASW_OK, 0, "success")                                \
+  X(ASW_ERR_NOMEM, -1, "out of memory")                  \
+  X(ASW_ERR_IO, -2, "cannot read or write a file")       \
+  X(ASW_ERR_PARSE, -3, "malformed input file")           \
+  X(ASW_ERR_INVALID, -4, "invalid value")                \
+  X(ASW_ERR_RANGE, -5, "value out of the allowed range") \
+  X(ASW_ERR_UNSUPPORTED, -6, "unsupported request")      \
+  X(ASW_ERR_NUMERIC, -7, "numerical failure")            \
   X(ASW_ERR_INTERNAL, -8, "internal error")
 
 typedef enum aswStatus_ {
+
 #define ASW_X_ENUM(name, val, msg) name = (val),
   ASW_STATUS_LIST(ASW_X_ENUM)
 #undef ASW_X_ENUM
@@ -81,14 +82,14 @@ enum {
   ASW_RADIUS = 2,
   ASW_HAND = 3,
   ASW_NBODY = 4,
-  ASW_NQ = 24,      // body coordinates: 4 bodies x (3 position + 3 orientation)
+  ASW_NQ = 24,  // body coordinates: 4 bodies x (3 position + 3 orientation)
   ASW_NJOINTEQ = 17,
   ASW_NGRIP = 5,
-  ASW_NEQ = 22,     // joint + grip equations
-  ASW_NDOF = 7,     // joint coordinates: shoulder 3, elbow 1, pronation 1, wrist 2
-  ASW_NANGLE = 9,   // alpha_1..alpha_9 of Table 1
+  ASW_NEQ = 22,    // joint + grip equations
+  ASW_NDOF = 7,    // joint coordinates: shoulder 3, elbow 1, pronation 1, wrist 2
+  ASW_NANGLE = 9,  // alpha_1..alpha_9 of Table 1
   ASW_MAXMUS = 32,
-  ASW_NJOINT = 6    // reaction sites: O, B, A, C, D, knob
+  ASW_NJOINT = 6  // reaction sites: O, B, A, C, D, knob
 };
 
 // Reaction sites, in the order of aswFrame.reaction_force.
@@ -106,31 +107,39 @@ const char* asw_jointName(int joint);
 // (x distal, y medial, z anterior in the reference posture) [m].
 
 typedef struct aswMuscle_ {
-  char name[48];      // e.g. "biceps_brachii_long"
-  char label[8];      // the paper's number, e.g. "8bis"
-  aswNum l0;          // length muscle + tendon at which f1 peaks near [m] (Table 2 L0)
-  aswNum F0;          // peak isometric force [N] (the file's F0_N times its F0_scale)
-  aswNum F0_scale;    // calibration factor already applied to F0 (the file's F0_scale, 1 if
-                      // none; provenance: F0 / F0_scale is the published value)
-  int body[2];        // origin body, insertion body (-1 = trunk, global frame relative to O)
-  aswNum point[2][3]; // attachment points in the bodies' CoM frames [m] (trunk: global frame)
-  char group[24];     // muscle group for strength factors, e.g. "shoulder", "elbow_flexor"
-  aswNum root[7];     // share of its motor innervation from the spinal roots C3, C4, C5, C6,
-                      // C7, C8, T1 (ASW_ROOT_*; sum 1, or all 0 when the model gives none)
+  char name[48];       // e.g. "biceps_brachii_long"
+  char label[8];       // the paper's number, e.g. "8bis"
+  aswNum l0;           // length muscle + tendon at which f1 peaks near [m] (Table 2 L0)
+  aswNum F0;           // peak isometric force [N] (the file's F0_N times its F0_scale)
+  aswNum F0_scale;     // calibration factor already applied to F0 (the file's F0_scale, 1 if
+                       // none; provenance: F0 / F0_scale is the published value)
+  int body[2];         // origin body, insertion body (-1 = trunk, global frame relative to O)
+  aswNum point[2][3];  // attachment points in the bodies' CoM frames [m] (trunk: global frame)
+  char group[24];      // muscle group for strength factors, e.g. "shoulder", "elbow_flexor"
+  aswNum root[7];      // share of its motor innervation from the spinal roots C3, C4, C5, C6,
+                       // C7, C8, T1 (ASW_ROOT_*; sum 1, or all 0 when the model gives none)
 } aswMuscle;
 
 // Spinal roots of aswMuscle.root, cranial to caudal.
-enum { ASW_ROOT_C3 = 0, ASW_ROOT_C4, ASW_ROOT_C5, ASW_ROOT_C6, ASW_ROOT_C7, ASW_ROOT_C8,
-       ASW_ROOT_T1, ASW_NROOT };
+enum {
+  ASW_ROOT_C3 = 0,
+  ASW_ROOT_C4,
+  ASW_ROOT_C5,
+  ASW_ROOT_C6,
+  ASW_ROOT_C7,
+  ASW_ROOT_C8,
+  ASW_ROOT_T1,
+  ASW_NROOT
+};
 
 // "C3" ... "T1"; "unknown" out of range.
 const char* asw_rootName(int root);
 
 typedef struct aswModel_ {
   char name[64];
-  char source[256];             // file the model was loaded from ("" if built in code)
-  aswNum mass[ASW_NBODY];       // [kg] (Table 4)
-  aswNum inertia[ASW_NBODY][3]; // principal moments about the CoM, body axes [kg m^2]
+  char source[256];              // file the model was loaded from ("" if built in code)
+  aswNum mass[ASW_NBODY];        // [kg] (Table 4)
+  aswNum inertia[ASW_NBODY][3];  // principal moments about the CoM, body axes [kg m^2]
   // Joint points in CoM frames [m] (Table 3).
   aswNum pO_h[3], pA_h[3], pB_h[3];  // humerus: shoulder O, radial head A, ulnar joint B
   aswNum pB_u[3];                    // ulna: B
@@ -145,8 +154,8 @@ typedef struct aswModel_ {
   aswNum vel_scale;   // V [m/s] = vel_scale * v (Eq. 7: v = V / 2.5, unit chosen in docs)
   aswNum gravity[3];  // [m/s^2], global frame
   // Subject (for provenance and further scaling).
-  aswNum stature;     // [m] of the subject these data describe
-  aswNum body_mass;   // [kg]
+  aswNum stature;    // [m] of the subject these data describe
+  aswNum body_mass;  // [kg]
 } aswModel;
 
 // Load a model file (YAML, format in docs/model-file.md). On failure returns a negative status
@@ -187,13 +196,13 @@ typedef struct aswCockpit_ {
 
 // The grip target at one wheel angle, in the arm frame.
 typedef struct aswGrip_ {
-  aswNum point[3];      // knob grip point [m]
-  aswNum axis[3];       // knob axis, unit, toward the driver
-  aswNum tangent[3];    // unit rim tangent (direction of increasing theta)
-  aswNum t2[3];         // axis x tangent
-  aswNum hand_axis[3];  // hand axis in the hand frame (unit)
-  aswNum center[3];     // wheel centre [m]
-  aswNum wheel_axis[3]; // wheel axis, unit, toward the driver
+  aswNum point[3];       // knob grip point [m]
+  aswNum axis[3];        // knob axis, unit, toward the driver
+  aswNum tangent[3];     // unit rim tangent (direction of increasing theta)
+  aswNum t2[3];          // axis x tangent
+  aswNum hand_axis[3];   // hand axis in the hand frame (unit)
+  aswNum center[3];      // wheel centre [m]
+  aswNum wheel_axis[3];  // wheel axis, unit, toward the driver
 } aswGrip;
 
 // Grip target at steering angle theta.
@@ -206,8 +215,7 @@ void asw_gripRate(const aswCockpit* c, aswNum theta, aswGrip* dg);
 // The grip target at theta + s from g = asw_grip(c, theta) and dg = asw_gripRate(c, theta):
 // the knob turned by s about the wheel axis, two products a component instead of asw_grip's
 // trigonometry (the posture's path derivatives take it at theta +- h).
-void asw_gripTurn(const aswCockpit* c, const aswGrip* g, const aswGrip* dg, aswNum s,
-                  aswGrip* out);
+void asw_gripTurn(const aswCockpit* c, const aswGrip* g, const aswGrip* dg, aswNum s, aswGrip* out);
 
 // Knob pose at steering angle theta, in the arm frame (the cockpit frame mirrored to a right
 // arm when side is ASW_LEFT). Outputs (any may be NULL): grip point [m], knob axis (unit,
@@ -230,14 +238,13 @@ typedef struct aswProfile_ {
   aswNum t_start;         // min-jerk: time at which the turn starts [s]
   // Table (measured series): samples and the smoothing bandwidth.
   int n;
-  aswNum* t;              // [s], strictly increasing (owned by the profile)
-  aswNum* theta;          // [rad]
-  aswNum smooth;          // Gaussian kernel half-width for local cubic regression [s]
+  aswNum* t;      // [s], strictly increasing (owned by the profile)
+  aswNum* theta;  // [rad]
+  aswNum smooth;  // Gaussian kernel half-width for local cubic regression [s]
 } aswProfile;
 
 // theta, dtheta/dt, d2theta/dt2 at time t.
-void asw_profileEval(const aswProfile* p, aswNum t, aswNum* theta, aswNum* dtheta,
-                     aswNum* ddtheta);
+void asw_profileEval(const aswProfile* p, aswNum t, aswNum* theta, aswNum* dtheta, aswNum* ddtheta);
 void asw_profileMinJerk(aswProfile* p, aswNum theta0, aswNum theta1, aswNum duration);
 // Read a CSV of "time_s,angle_deg" rows (header optional). Fills err with file:line on bad
 // rows. smooth [s] <= 0 selects 2.5 sample intervals.
@@ -266,15 +273,16 @@ void asw_defaultOption(aswOption* opt);
 //------------------------------------------------------------------------------------------------
 // Frame status.
 
-#define ASW_FRAME_STATUS_LIST(X)                                              \
-  X(ASW_FRAME_OK, 0, "converged")                                             \
-  X(ASW_FRAME_JOINT_LIMIT, 1, "joint limit exceeded")                         \
-  X(ASW_FRAME_OVER_CAPACITY, 2, "over capacity")                              \
-  X(ASW_FRAME_OUT_OF_REACH, 3, "knob out of reach")                           \
-  X(ASW_FRAME_NO_CONVERGENCE, 4, "did not converge")                          \
+#define ASW_FRAME_STATUS_LIST(X)                      \
+  X(ASW_FRAME_OK, 0, "converged")                     \
+  X(ASW_FRAME_JOINT_LIMIT, 1, "joint limit exceeded") \
+  X(ASW_FRAME_OVER_CAPACITY, 2, "over capacity")      \
+  X(ASW_FRAME_OUT_OF_REACH, 3, "knob out of reach")   \
+  X(ASW_FRAME_NO_CONVERGENCE, 4, "did not converge")  \
   X(ASW_FRAME_NOT_RUN, 5, "not run")
 
 typedef enum aswFrameStatus_ {
+
 #define ASW_X_ENUM(name, val, msg) name = (val),
   ASW_FRAME_STATUS_LIST(ASW_X_ENUM)
 #undef ASW_X_ENUM
@@ -284,12 +292,12 @@ const char* asw_frameStatusName(aswFrameStatus s);
 
 // Warning flags on a frame (bitmask).
 enum {
-  ASW_WARN_BRANCH_JUMP = 1,     // posture jumped to another local minimum
-  ASW_WARN_LOWER_BRANCH = 2,    // a lower-H posture exists on another branch
-  ASW_WARN_NEAR_SINGULAR = 4,   // alpha_3 near +-90 deg (Cardan lock of alpha_1, alpha_2)
-  ASW_WARN_GRIP_FLIPPED = 8,    // hand axis antiparallel to the knob axis
-  ASW_WARN_NO_CAPACITY = 16     // no activations <= 1 hold this posture at any steering
-                                // torque: capacity is undefined (reported as 0)
+  ASW_WARN_BRANCH_JUMP = 1,    // posture jumped to another local minimum
+  ASW_WARN_LOWER_BRANCH = 2,   // a lower-H posture exists on another branch
+  ASW_WARN_NEAR_SINGULAR = 4,  // alpha_3 near +-90 deg (Cardan lock of alpha_1, alpha_2)
+  ASW_WARN_GRIP_FLIPPED = 8,   // hand axis antiparallel to the knob axis
+  ASW_WARN_NO_CAPACITY = 16    // no activations <= 1 hold this posture at any steering
+                               // torque: capacity is undefined (reported as 0)
 };
 
 //------------------------------------------------------------------------------------------------
@@ -305,6 +313,7 @@ enum {
   X(ASW_SOLVE_STALLED, 5, "no further progress (numerical trouble)")
 
 typedef enum aswSolveStatus_ {
+
 #define ASW_X_ENUM(name, val, msg) name = (val),
   ASW_SOLVE_STATUS_LIST(ASW_X_ENUM)
 #undef ASW_X_ENUM
@@ -321,10 +330,10 @@ const char* asw_solveStatusName(aswSolveStatus s);
 // Body coordinates: per body the CoM position and the rotation matrix (row-major 3x3).
 
 typedef struct aswPose_ {
-  aswNum Rh[9];        // humerus orientation (body -> global), row-major
-  aswNum elbow;        // rotation of the ulna about the humerus y axis (= alpha_4) [rad]
-  aswNum pronation;    // rotation of the radius about the A-C axis from the reference [rad]
-  aswNum wrist[2];     // alpha_8 (about radius y), alpha_9 (about hand z) [rad]
+  aswNum Rh[9];      // humerus orientation (body -> global), row-major
+  aswNum elbow;      // rotation of the ulna about the humerus y axis (= alpha_4) [rad]
+  aswNum pronation;  // rotation of the radius about the A-C axis from the reference [rad]
+  aswNum wrist[2];   // alpha_8 (about radius y), alpha_9 (about hand z) [rad]
 } aswPose;
 
 typedef struct aswBodies_ {
@@ -340,34 +349,35 @@ typedef struct aswFrame_ {
   int iterations;
   aswPose pose;
   aswBodies bodies;
-  aswNum alpha[ASW_NANGLE];  // [rad]
-  aswNum H;                  // ergonomic index [-]
-  aswNum vel[ASW_NBODY][3], omega[ASW_NBODY][3];  // [m/s], [rad/s], global
-  aswNum acc[ASW_NBODY][3], domega[ASW_NBODY][3]; // [m/s^2], [rad/s^2], global
-  aswNum grip_residual;      // |grip constraints| [m]
-  aswNum stationarity;       // Eq. 4 residual in body coordinates [-]
+  aswNum alpha[ASW_NANGLE];                        // [rad]
+  aswNum H;                                        // ergonomic index [-]
+  aswNum vel[ASW_NBODY][3], omega[ASW_NBODY][3];   // [m/s], [rad/s], global
+  aswNum acc[ASW_NBODY][3], domega[ASW_NBODY][3];  // [m/s^2], [rad/s^2], global
+  aswNum grip_residual;                            // |grip constraints| [m]
+  aswNum stationarity;                             // Eq. 4 residual in body coordinates [-]
   // Loads (asw_solveLoads): muscles, reactions, demand and steering capacity.
   int nmus;
-  aswNum act[ASW_MAXMUS];     // activations [-] (above 1 only when over capacity)
-  aswNum mforce[ASW_MAXMUS];  // muscle forces F0 (f1 f2 a + f3) [N]
-  aswNum mlength[ASW_MAXMUS]; // muscle-tendon lengths [m]
-  aswNum mvel[ASW_MAXMUS];    // lengthening velocities [m/s]
+  aswNum act[ASW_MAXMUS];         // activations [-] (above 1 only when over capacity)
+  aswNum mforce[ASW_MAXMUS];      // muscle forces F0 (f1 f2 a + f3) [N]
+  aswNum mlength[ASW_MAXMUS];     // muscle-tendon lengths [m]
+  aswNum mvel[ASW_MAXMUS];        // lengthening velocities [m/s]
   aswNum rforce[ASW_NJOINT][3];   // reaction force of the proximal body on the distal one
                                   // (knob: knob on hand), global frame [N]
   aswNum rmoment[ASW_NJOINT][3];  // reaction moment about the joint point, global [N m]
-  aswNum rforce_local[ASW_NJOINT][3], rmoment_local[ASW_NJOINT][3];  // in the proximal
-                                  // segment's frame (O: trunk = global; knob: knob frame)
-  aswNum demand;             // min/max activation: the smallest ceiling that balances [-]
-  aswNum torque_required;    // steering torque the hand must apply, + in the turn [N m]
-  aswNum capacity;           // largest such torque with every activation <= 1 [N m]
-  aswNum margin;             // capacity - torque_required [N m]
-  aswNum capacity_low;       // capacity with the forces times capacity_low_scale [N m] (0 when
-                             // not computed or when no torque can be balanced)
-  aswNum margin_low;         // capacity_low - torque_required [N m]
-  uint32_t ceiling;          // bit i: muscle i at the activation ceiling
-  int act_status;            // outcome of the activation solve (aswSolveStatus)
+  aswNum rforce_local[ASW_NJOINT][3],
+      rmoment_local[ASW_NJOINT][3];  // in the proximal
+                                     // segment's frame (O: trunk = global; knob: knob frame)
+  aswNum demand;                     // min/max activation: the smallest ceiling that balances [-]
+  aswNum torque_required;            // steering torque the hand must apply, + in the turn [N m]
+  aswNum capacity;                   // largest such torque with every activation <= 1 [N m]
+  aswNum margin;                     // capacity - torque_required [N m]
+  aswNum capacity_low;  // capacity with the forces times capacity_low_scale [N m] (0 when
+                        // not computed or when no torque can be balanced)
+  aswNum margin_low;    // capacity_low - torque_required [N m]
+  uint32_t ceiling;     // bit i: muscle i at the activation ceiling
+  int act_status;       // outcome of the activation solve (aswSolveStatus)
   int act_iterations;
-  aswNum eq_residual;        // Eq. 12 residual relative to the load scale [-]
+  aswNum eq_residual;  // Eq. 12 residual relative to the load scale [-]
 } aswFrame;
 
 //------------------------------------------------------------------------------------------------
@@ -394,8 +404,8 @@ void asw_quatFromRotation(aswNum q[4], const aswNum R[9]);
 // small global rotation vector applied to R_k (R <- exp([dphi]) R). Either output may be NULL.
 // Rows (docs/model.md): O 0-2, B 3-7, A 8-10, C 11-12, D 13-16, grip point 17-19, grip axis
 // 20-21 (hand axis . tangent, hand axis . t2).
-void asw_constraints(const aswModel* m, const aswBodies* b, const aswGrip* g,
-                     aswNum phi[ASW_NEQ], aswNum* phiq);
+void asw_constraints(const aswModel* m, const aswBodies* b, const aswGrip* g, aswNum phi[ASW_NEQ],
+                     aswNum* phiq);
 
 // The nine angles alpha (Table 1) and optionally d alpha / d q (9 x 24, row-major).
 void asw_angles(const aswModel* m, const aswBodies* b, aswNum alpha[ASW_NANGLE], aswNum* dalpha);
@@ -417,14 +427,13 @@ void asw_resetData(aswData* d);
 
 // Solve the posture (Eq. 4) at wheel angle theta for cockpit c. Writes pose, bodies, alpha,
 // H, status, flags, iterations, residuals into f. Warm-starts from the previous call on d.
-aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
-                           const aswCockpit* c, aswNum theta, aswFrame* f);
+aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt, const aswCockpit* c,
+                           aswNum theta, aswFrame* f);
 
 // Solve the posture at theta and compute body velocities and accelerations for the wheel
 // rates dtheta, ddtheta (by differentiating the solution path in theta; docs/model.md).
-aswStatus asw_solveFrame(const aswModel* m, aswData* d, const aswOption* opt,
-                         const aswCockpit* c, aswNum theta, aswNum dtheta, aswNum ddtheta,
-                         aswFrame* f);
+aswStatus asw_solveFrame(const aswModel* m, aswData* d, const aswOption* opt, const aswCockpit* c,
+                         aswNum theta, aswNum dtheta, aswNum ddtheta, aswFrame* f);
 
 // Eq. 4 stationarity in body coordinates: |dH/dq + Phi_q^T lambda| with lambda by least
 // squares, and the constraint residual |Phi| [m]. Independent of the solver's coordinates.
@@ -465,23 +474,23 @@ typedef struct aswSteering_ {
 // Torque [N m] the hand must apply to the wheel (positive = counterclockwise seen by the
 // driver, the sense of increasing theta) at time t, angle theta, rate dtheta. The constant
 // and friction parts act against the direction of the turn `dir` (+1 or -1).
-aswNum asw_steeringTorque(const aswSteering* s, aswNum t, aswNum theta, aswNum dtheta,
-                          aswNum dir);
+aswNum asw_steeringTorque(const aswSteering* s, aswNum t, aswNum theta, aswNum dtheta, aswNum dir);
 
 // The activation criteria, one row each: enum suffix, name (study files, --criterion, results),
 // description. The order is the enum's; a new criterion is a row here and a case in
 // dynamics.c's kCriterion table.
-#define ASW_CRITERION_LIST(X)                                                              \
-  X(QP, "qp", "least sum of squared activations, 0 <= a <= 1 (exact QP; default)")          \
-  X(PAPER, "paper", "the paper's iterative scheme (Eqs. 18-22)")                          \
+#define ASW_CRITERION_LIST(X)                                                                    \
+  X(QP, "qp", "least sum of squared activations, 0 <= a <= 1 (exact QP; default)")               \
+  X(PAPER, "paper", "the paper's iterative scheme (Eqs. 18-22)")                                 \
   X(MINMAX, "minmax", "least largest activation (the frame's demand; least squares among ties)") \
   X(POLY, "poly", "least sum of a^p (p = poly_p > 1)")
 
 typedef enum aswCriterion_ {
+
 #define ASW_CRIT_ENUM_(id, name, desc) ASW_CRIT_##id,
   ASW_CRITERION_LIST(ASW_CRIT_ENUM_)
 #undef ASW_CRIT_ENUM_
-  ASW_CRIT_COUNT
+      ASW_CRIT_COUNT
 } aswCriterion;
 
 // Name of a criterion ("qp", ...); "unknown" outside the enum.
@@ -493,12 +502,12 @@ int asw_criterionFromName(const char* name);
 
 typedef struct aswLoadOption_ {
   aswCriterion criterion;
-  aswNum poly_p;       // exponent of ASW_CRIT_POLY (> 1)
-  aswNum paper_eps;    // step of the paper's scheme (Eq. 18)
-  int reactions;       // joint reactions: 0 none, 1 body by body (default), 2 the 22
-                       // multipliers of Eq. 12 by least squares (the reference, 5x slower)
-  int capacity;        // compute the steering capacity (one LP)
-  aswNum turn_dir;     // direction of the turn (+1 / -1) for capacity and friction
+  aswNum poly_p;              // exponent of ASW_CRIT_POLY (> 1)
+  aswNum paper_eps;           // step of the paper's scheme (Eq. 18)
+  int reactions;              // joint reactions: 0 none, 1 body by body (default), 2 the 22
+                              // multipliers of Eq. 12 by least squares (the reference, 5x slower)
+  int capacity;               // compute the steering capacity (one LP)
+  aswNum turn_dir;            // direction of the turn (+1 / -1) for capacity and friction
   aswNum capacity_low_scale;  // in (0, 1]: also the capacity with every muscle force times this
                               // (a subject at its strength's mean - 1 SD: 1 - sd); 0: not
                               // computed (one more LP)
@@ -510,8 +519,8 @@ void asw_defaultLoadOption(aswLoadOption* o);
 // velocities and accelerations asw_solveFrame has filled. Frames that are out of reach or
 // did not converge are left with zero loads. Sets f->status to ASW_FRAME_OVER_CAPACITY when
 // no activations in [0, 1] balance the load (the activations reported then reach the demand).
-aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
-                         const aswCockpit* c, const aswSteering* s, aswFrame* f);
+aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o, const aswCockpit* c,
+                         const aswSteering* s, aswFrame* f);
 
 //------------------------------------------------------------------------------------------------
 // Anatomical joint angles and isometric joint strength (engine/src/strength.c,
@@ -524,7 +533,7 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
 // Rz(-external rotation): alpha1 = flexion, alpha3 = -abduction, alpha2 = -external rotation.
 enum {
   ASW_ANAT_ELBOW_FLEXION = 0,
-  ASW_ANAT_PRONATION,           // from full supination
+  ASW_ANAT_PRONATION,  // from full supination
   ASW_ANAT_WRIST_FLEXION,
   ASW_ANAT_ULNAR_DEVIATION,
   ASW_ANAT_SHOULDER_FLEXION,
@@ -543,31 +552,32 @@ const char* asw_anatomicalName(int angle);
 void asw_poseFromAnatomical(aswPose* p, aswNum (*dxdu)[ASW_NDOF], const aswNum u[ASW_NANAT]);
 
 // Joint actions: name, anatomical angle, sense (+1: the angle increases).
-#define ASW_ACTION_LIST(X)                                                               \
-  X(ASW_ACT_SHOULDER_FLEXION, "shoulder_flexion", ASW_ANAT_SHOULDER_FLEXION, 1)           \
-  X(ASW_ACT_SHOULDER_EXTENSION, "shoulder_extension", ASW_ANAT_SHOULDER_FLEXION, -1)      \
-  X(ASW_ACT_SHOULDER_ABDUCTION, "shoulder_abduction", ASW_ANAT_SHOULDER_ABDUCTION, 1)     \
-  X(ASW_ACT_SHOULDER_ADDUCTION, "shoulder_adduction", ASW_ANAT_SHOULDER_ABDUCTION, -1)    \
+#define ASW_ACTION_LIST(X)                                                                   \
+  X(ASW_ACT_SHOULDER_FLEXION, "shoulder_flexion", ASW_ANAT_SHOULDER_FLEXION, 1)              \
+  X(ASW_ACT_SHOULDER_EXTENSION, "shoulder_extension", ASW_ANAT_SHOULDER_FLEXION, -1)         \
+  X(ASW_ACT_SHOULDER_ABDUCTION, "shoulder_abduction", ASW_ANAT_SHOULDER_ABDUCTION, 1)        \
+  X(ASW_ACT_SHOULDER_ADDUCTION, "shoulder_adduction", ASW_ANAT_SHOULDER_ABDUCTION, -1)       \
   X(ASW_ACT_INTERNAL_ROTATION, "shoulder_internal_rotation", ASW_ANAT_EXTERNAL_ROTATION, -1) \
-  X(ASW_ACT_EXTERNAL_ROTATION, "shoulder_external_rotation", ASW_ANAT_EXTERNAL_ROTATION, 1) \
-  X(ASW_ACT_ELBOW_FLEXION, "elbow_flexion", ASW_ANAT_ELBOW_FLEXION, 1)                    \
-  X(ASW_ACT_ELBOW_EXTENSION, "elbow_extension", ASW_ANAT_ELBOW_FLEXION, -1)               \
-  X(ASW_ACT_PRONATION, "pronation", ASW_ANAT_PRONATION, 1)                                \
-  X(ASW_ACT_SUPINATION, "supination", ASW_ANAT_PRONATION, -1)                             \
-  X(ASW_ACT_WRIST_FLEXION, "wrist_flexion", ASW_ANAT_WRIST_FLEXION, 1)                    \
-  X(ASW_ACT_WRIST_EXTENSION, "wrist_extension", ASW_ANAT_WRIST_FLEXION, -1)               \
-  X(ASW_ACT_RADIAL_DEVIATION, "wrist_radial_deviation", ASW_ANAT_ULNAR_DEVIATION, -1)     \
+  X(ASW_ACT_EXTERNAL_ROTATION, "shoulder_external_rotation", ASW_ANAT_EXTERNAL_ROTATION, 1)  \
+  X(ASW_ACT_ELBOW_FLEXION, "elbow_flexion", ASW_ANAT_ELBOW_FLEXION, 1)                       \
+  X(ASW_ACT_ELBOW_EXTENSION, "elbow_extension", ASW_ANAT_ELBOW_FLEXION, -1)                  \
+  X(ASW_ACT_PRONATION, "pronation", ASW_ANAT_PRONATION, 1)                                   \
+  X(ASW_ACT_SUPINATION, "supination", ASW_ANAT_PRONATION, -1)                                \
+  X(ASW_ACT_WRIST_FLEXION, "wrist_flexion", ASW_ANAT_WRIST_FLEXION, 1)                       \
+  X(ASW_ACT_WRIST_EXTENSION, "wrist_extension", ASW_ANAT_WRIST_FLEXION, -1)                  \
+  X(ASW_ACT_RADIAL_DEVIATION, "wrist_radial_deviation", ASW_ANAT_ULNAR_DEVIATION, -1)        \
   X(ASW_ACT_ULNAR_DEVIATION, "wrist_ulnar_deviation", ASW_ANAT_ULNAR_DEVIATION, 1)
 
 enum {
+
 #define ASW_X_ENUM(id, name, angle, sense) id,
   ASW_ACTION_LIST(ASW_X_ENUM)
 #undef ASW_X_ENUM
       ASW_NACTION
 };
 
-const char* asw_actionName(int action);   // "unknown" out of range
-int asw_actionIndex(const char* name);    // -1 if none
+const char* asw_actionName(int action);  // "unknown" out of range
+int asw_actionIndex(const char* name);   // -1 if none
 // The anatomical angle of an action (-1 out of range) and its sense (sense nullable).
 int asw_actionAngle(int action, int* sense);
 
@@ -581,20 +591,20 @@ enum {
 };
 
 typedef struct aswStrength_ {
-  aswNum torque;                 // largest moment in the action's sense [N m] (active + passive)
-  aswNum passive;                // its passive part (f3) [N m]
-  aswNum act[ASW_MAXMUS];        // activations at the optimum [-]
-  aswNum moment[ASW_MAXMUS];     // each muscle's active moment at the optimum [N m]
-  aswNum moment_full[ASW_MAXMUS];// each muscle's active moment at activation 1 [N m]
-  aswNum gain[ASW_MAXMUS];       // d torque / d (ceiling of a_i) at the optimum [N m]: > 0 for
-                                 // the muscles at 1 whose ceiling binds, else 0
-  uint32_t limiting;             // bit i: muscle i's ceiling binds (gain > 0): its strength
-                                 // limits the torque
-  int status;                    // LP outcome (0 optimal; else no activations hold the
-                                 // balanced joints: torque 0)
-  int iterations;                // simplex iterations (0 without balance equations)
-  int nbalance;                  // balance equations
-  aswNum residual;               // largest balance-equation residual [N m]
+  aswNum torque;                   // largest moment in the action's sense [N m] (active + passive)
+  aswNum passive;                  // its passive part (f3) [N m]
+  aswNum act[ASW_MAXMUS];          // activations at the optimum [-]
+  aswNum moment[ASW_MAXMUS];       // each muscle's active moment at the optimum [N m]
+  aswNum moment_full[ASW_MAXMUS];  // each muscle's active moment at activation 1 [N m]
+  aswNum gain[ASW_MAXMUS];         // d torque / d (ceiling of a_i) at the optimum [N m]: > 0 for
+                                   // the muscles at 1 whose ceiling binds, else 0
+  uint32_t limiting;               // bit i: muscle i's ceiling binds (gain > 0): its strength
+                                   // limits the torque
+  int status;                      // LP outcome (0 optimal; else no activations hold the
+                                   // balanced joints: torque 0)
+  int iterations;                  // simplex iterations (0 without balance equations)
+  int nbalance;                    // balance equations
+  aswNum residual;                 // largest balance-equation residual [N m]
 } aswStrength;
 
 // Maximal isometric moment of joint action `action` at anatomical angles u (gravity off, zero

@@ -2,8 +2,8 @@
 //
 // Public header of the engine's file layer (engine/io/safeio.c), libc only, shared by every
 // layer: the engine (model files, steering-angle CSVs), the geometry (meshes), the studies
-// (study files, the run directory), the reports and the command line. Nothing here prints or exits; every function returns a status
-// and, on failure, fills `msg` with one line that names the path.
+// (study files, the run directory), the reports and the command line. Nothing here prints or exits;
+// every function returns a status and, on failure, fills `msg` with one line that names the path.
 //
 // Inputs (user files): opened with O_NONBLOCK, so a FIFO or a device never blocks the open,
 // then refused unless fstat says it is a regular file no larger than the caller's cap; text

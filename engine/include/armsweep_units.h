@@ -1,9 +1,9 @@
-// armsweep_units.h: the one place where the units of files and reports (mm, deg, kg*mm^2, ...) convert
-// to the SI units used inside the engine (m, rad, kg*m^2, ...) and back.
+// armsweep_units.h: the one place where the units of files and reports (mm, deg, kg*mm^2, ...)
+// convert to the SI units used inside the engine (m, rad, kg*m^2, ...) and back.
 //
-// Public header of the engine's file layer (engine/io/units.c). Every loader, writer and report converts through these
-// functions; no other file multiplies by 1e-3 or by pi/180. The unit table names the units a
-// file key may carry; schemas (armsweep_yaml.h) refer to units by these names.
+// Public header of the engine's file layer (engine/io/units.c). Every loader, writer and report
+// converts through these functions; no other file multiplies by 1e-3 or by pi/180. The unit table
+// names the units a file key may carry; schemas (armsweep_yaml.h) refer to units by these names.
 #ifndef ASW_UNITS_H
 #define ASW_UNITS_H
 

@@ -114,9 +114,10 @@ static const ysKey kAttachKeys[] = {
     {0}};
 
 #define ROOT_KEY(n) \
-  {.name = (n), .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 100, .unit = "-"}
-static const ysKey kSpinalRootKeys[] = {ROOT_KEY("C3"), ROOT_KEY("C4"), ROOT_KEY("C5"), ROOT_KEY("C6"),
-                                  ROOT_KEY("C7"), ROOT_KEY("C8"), ROOT_KEY("T1"), {0}};
+  { .name = (n), .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 100, .unit = "-" }
+static const ysKey kSpinalRootKeys[] = {
+    ROOT_KEY("C3"), ROOT_KEY("C4"), ROOT_KEY("C5"), ROOT_KEY("C6"),
+    ROOT_KEY("C7"), ROOT_KEY("C8"), ROOT_KEY("T1"), {0}};
 
 
 static const ysKey kMuscleKeys[] = {
@@ -182,7 +183,9 @@ static const ysKey kMuscleKeys[] = {
      .max = 100,
      .unit = "-",
      .help = "calibration factor on F0 (docs/validation.md, healthy calibration)"},
-    {.name = "roots", .type = YS_MAP, .keys = kSpinalRootKeys,
+    {.name = "roots",
+     .type = YS_MAP,
+     .keys = kSpinalRootKeys,
      .help = "relative shares of the motor innervation per spinal root (normalized to 1)"},
     {0}};
 
@@ -249,8 +252,8 @@ static void checkAngles(ysCtx* c, struct fy_node* angles) {
     if (!isNumber(a, "min_deg", &lo) || !isNumber(a, "max_deg", &hi)) continue;
     if (!(lo < hi)) {
       ys_report(c, ASW_ERR_RANGE, ys_get(a, "min_deg"),
-                "'/angles/%s': min_deg = %g deg must be less than max_deg = %g deg", asw_angleName(i),
-                lo, hi);
+                "'/angles/%s': min_deg = %g deg must be less than max_deg = %g deg",
+                asw_angleName(i), lo, hi);
     }
   }
 }
@@ -315,11 +318,12 @@ static void checkMuscle(ysCtx* c, struct fy_node* mu, int i) {
   struct fy_node* roots = ys_get(mu, "roots");
   if (roots) {
     double sum = 0;
-    for (int r = 0; r < ASW_NROOT; r++) sum += ys_number(roots, asw_rootName(r), 0);
+    for (int r = 0; r < ASW_NROOT; r++)
+      sum += ys_number(roots, asw_rootName(r), 0);
     if (!(sum > 0)) {
       ys_report(c, ASW_ERR_INVALID, roots,
-                "%s'/muscles/%d/roots': give a positive share to at least one root (C3..T1)",
-                pre, i);
+                "%s'/muscles/%d/roots': give a positive share to at least one root (C3..T1)", pre,
+                i);
     }
   }
   bool f0 = ys_has(mu, "F0_N");
@@ -425,7 +429,8 @@ static void readMuscle(aswMuscle* mus, const aswModel* m, struct fy_node* mu, in
   mus->F0 = (ys_has(mu, "F0_N") ? ys_number(mu, "F0_N", 0) : forceEq5(mu)) * mus->F0_scale;
   struct fy_node* roots = ys_get(mu, "roots");
   double sum = 0;
-  for (int r = 0; r < ASW_NROOT; r++) sum += ys_number(roots, asw_rootName(r), 0);
+  for (int r = 0; r < ASW_NROOT; r++)
+    sum += ys_number(roots, asw_rootName(r), 0);
   for (int r = 0; r < ASW_NROOT && sum > 0; r++) {
     mus->root[r] = ys_number(roots, asw_rootName(r), 0) / sum;
   }

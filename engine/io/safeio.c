@@ -1,6 +1,4 @@
 // safeio.c: safe input and output files, and escaping (see armsweep_io.h).
-#include "armsweep_io.h"
-
 #include <errno.h>
 #include <fcntl.h>
 #include <stdarg.h>
@@ -8,6 +6,8 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#include "armsweep_io.h"
 
 enum { kShownPath = 300 };  // characters of a path quoted in a message
 
@@ -417,7 +417,8 @@ int aswio_appendLine(const char* path, const char* line, char* msg, size_t cap) 
     close(fd);
     return fail(msg, cap, ASWIO_EIO, "out of memory writing '%s'", shown(path).s);
   }
-  memcpy(buf, line, n);  // NOLINT(bugprone-not-null-terminated-result): bytes for write(), not a string
+  memcpy(buf, line,
+         n);  // NOLINT(bugprone-not-null-terminated-result): bytes for write(), not a string
   buf[n] = '\n';
   // One write: a line is appended whole or, on a full disk, cut off again (the file keeps
   // whole lines only) and reported.

@@ -42,8 +42,8 @@ aswStatus asw_profileLoadCSV(aswProfile* p, const char* path, aswNum smooth, asw
   char* text;
   size_t tlen;
   char msg[600];
-  int io = aswio_readInput(&text, &tlen, path, ASWIO_MAX_CSV, "steering-angle CSV", msg,
-                           sizeof(msg));
+  int io =
+      aswio_readInput(&text, &tlen, path, ASWIO_MAX_CSV, "steering-angle CSV", msg, sizeof(msg));
   if (io != ASWIO_OK) {
     char m2[700];
     snprintf(m2, sizeof(m2), "error: %s", msg);
@@ -85,19 +85,22 @@ aswStatus asw_profileLoadCSV(aswProfile* p, const char* path, aswNum smooth, asw
     q = nl ? nl + 1 : text + tlen;
     buf[strcspn(buf, "\r\n")] = '\0';  // messages quote the cell without the line end
     char* s = buf;
-    while (isspace((unsigned char)*s)) s++;
+    while (isspace((unsigned char)*s))
+      s++;
     if (*s == '\0' || *s == '#') continue;
     char* end;
     errno = 0;
     double a = strtod(s, &end);
     if (end == s) {
       if (n == 0 && line == 1) continue;  // header row
-      snprintf(msg, sizeof(msg), "error: column 'time_s': expected a number, got '%s'", cell(q40, s));
+      snprintf(msg, sizeof(msg), "error: column 'time_s': expected a number, got '%s'",
+               cell(q40, s));
       st = ASW_ERR_PARSE;
       goto bad;
     }
     s = end;
-    while (isspace((unsigned char)*s)) s++;
+    while (isspace((unsigned char)*s))
+      s++;
     if (*s != ',' && *s != ';') {
       snprintf(msg, sizeof(msg), "error: expected 2 columns 'time_s,angle_deg'");
       st = ASW_ERR_PARSE;
@@ -111,7 +114,8 @@ aswStatus asw_profileLoadCSV(aswProfile* p, const char* path, aswNum smooth, asw
       st = ASW_ERR_PARSE;
       goto bad;
     }
-    while (isspace((unsigned char)*end)) end++;
+    while (isspace((unsigned char)*end))
+      end++;
     if (*end != '\0') {
       snprintf(msg, sizeof(msg), "error: unexpected text after 2 columns: '%s'", cell(q40, end));
       st = ASW_ERR_PARSE;

@@ -1,7 +1,7 @@
 // units.c: conversions between file units and SI (see armsweep_units.h).
-#include "armsweep_units.h"
-
 #include <string.h>
+
+#include "armsweep_units.h"
 
 // Indices of the units the named conversions use.
 enum {

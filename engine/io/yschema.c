@@ -4,8 +4,6 @@
 // (fy_diag_set_collect_errors) instead of printing them, fy_node_report() records a message at
 // a node's position, and we read the position back from the collected entry. So parse errors and
 // our own errors share one format, and nothing is ever printed.
-#include "armsweep_yaml.h"
-
 #include <errno.h>
 #include <libfyaml.h>
 #include <locale.h>
@@ -18,13 +16,14 @@
 
 #include "armsweep_io.h"
 #include "armsweep_units.h"
+#include "armsweep_yaml.h"
 
 enum {
-  kMaxErrors = 30,      // messages kept per context
-  kMaxKeys = 64,        // keys per map schema
-  kPathMax = 256,       // key paths in messages
-  kTextMax = 48,        // scalar text quoted in messages
-  kMsgReserve = 40      // room kept in msgs for "(and N more errors)"
+  kMaxErrors = 30,  // messages kept per context
+  kMaxKeys = 64,    // keys per map schema
+  kPathMax = 256,   // key paths in messages
+  kTextMax = 48,    // scalar text quoted in messages
+  kMsgReserve = 40  // room kept in msgs for "(and N more errors)"
 };
 
 //------------------------------------------------------------------------------------------------

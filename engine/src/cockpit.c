@@ -147,7 +147,8 @@ static void tableEval(const aswProfile* p, aswNum t, aswNum* th, aswNum* dth, as
     aswNum b[4] = {1, x, x * x, x * x * x};
     for (int r = 0; r < 4; r++) {
       rhs[r] += w * b[r] * p->theta[i];
-      for (int c = 0; c < 4; c++) A[r][c] += w * b[r] * b[c];
+      for (int c = 0; c < 4; c++)
+        A[r][c] += w * b[r] * b[c];
     }
     used++;
   }
@@ -162,7 +163,8 @@ static void tableEval(const aswProfile* p, aswNum t, aswNum* th, aswNum* dth, as
   // Gaussian elimination with partial pivoting on the nc x nc normal equations.
   aswNum M[4][5];
   for (int r = 0; r < nc; r++) {
-    for (int c = 0; c < nc; c++) M[r][c] = A[r][c];
+    for (int c = 0; c < nc; c++)
+      M[r][c] = A[r][c];
     M[r][nc] = rhs[r];
   }
   for (int k = 0; k < nc; k++) {
@@ -177,13 +179,15 @@ static void tableEval(const aswProfile* p, aswNum t, aswNum* th, aswNum* dth, as
     }
     for (int r = k + 1; r < nc; r++) {
       aswNum f = M[r][k] / M[k][k];
-      for (int c = k; c <= nc; c++) M[r][c] -= f * M[k][c];
+      for (int c = k; c <= nc; c++)
+        M[r][c] -= f * M[k][c];
     }
   }
   aswNum coef[4] = {0};
   for (int k = nc - 1; k >= 0; k--) {
     aswNum s = M[k][nc];
-    for (int c = k + 1; c < nc; c++) s -= M[k][c] * coef[c];
+    for (int c = k + 1; c < nc; c++)
+      s -= M[k][c] * coef[c];
     coef[k] = s / M[k][k];
   }
   *th = coef[0];

@@ -19,28 +19,28 @@ typedef struct aswPostureCache_ {
   aswPose pose;
   aswNum theta;
   aswCockpit cockpit;
-  aswGrip grip;                 // asw_grip(&cockpit, theta)
+  aswGrip grip;  // asw_grip(&cockpit, theta)
   aswKin k;
   aswNullSpace ns;
-  aswNum rcond;                 // a lower bound of aswn_factor's pivot ratio for ns
+  aswNum rcond;  // a lower bound of aswn_factor's pivot ratio for ns
 } aswPostureCache;
 
 struct aswData_ {
   const aswModel* model;  // borrowed: the model the workspace was made for
   // Posture warm start.
-  int warm;               // number of consecutive converged frames held (0 to 4)
+  int warm;                           // number of consecutive converged frames held (0 to 4)
   aswPose prev, prev2, prev3, prev4;  // the last four converged postures (warm counts them)
   aswNum prev_theta, prev2_theta, prev3_theta, prev4_theta;  // their wheel angles [rad]
-  aswNum Bred[4];         // last reduced Hessian (2 x 2)
+  aswNum Bred[4];                                            // last reduced Hessian (2 x 2)
   aswNum P[ASW_NDOF * ASW_NDOF];  // its curvature, factored: Z (7 x 2) then B (2 x 2), then
                                   // K Z (2 x 7, row r = K Z[:, r]) when haveKZ
-  int haveP;              // P is valid for the warm start
-  int haveKZ;             // P holds K Z of the last solution (asw_solveFrame's derivatives)
+  int haveP;                      // P is valid for the warm start
+  int haveKZ;                     // P holds K Z of the last solution (asw_solveFrame's derivatives)
   aswNum xd[ASW_NDOF], xdd[ASW_NDOF];  // path derivatives dx/dtheta, d2x/dtheta2 at prev (its
                                        // chart), when haveXd
   int haveXd;
   // Statistics since the last reset.
-  long evals;             // kinematic evaluations
+  long evals;  // kinematic evaluations
   long frames;
   // Activation solver warm start (dual variables of the QP).
   aswNum qp_nu[4];
@@ -49,8 +49,8 @@ struct aswData_ {
   int paper_warm;
   // Simplex bases of the demand and capacity LPs of the last frame (their warm starts).
   aswLpBasis lp_demand, lp_capacity, lp_capacity_low;
-  aswNum dem_nu[4];       // multipliers of the demand's secondary QP (its warm start)
-  aswPostureCache pc;     // the last frame's kinematics, for asw_solveLoads
+  aswNum dem_nu[4];    // multipliers of the demand's secondary QP (its warm start)
+  aswPostureCache pc;  // the last frame's kinematics, for asw_solveLoads
 };
 
 #endif  // ASW_DATA_H

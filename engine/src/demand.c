@@ -208,4 +208,3 @@ aswStatus aswq_capacity(aswNum* T, aswNum* a, aswCapacityInfo* info, aswLpBasis*
   capacityResult(T, a, info, &li, x, W, b, g, n, k, -1, T_nonneg);
   return ASW_OK;
 }
-

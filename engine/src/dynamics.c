@@ -9,12 +9,13 @@
 // knob reaction free); the steering-torque equation adds a third. The activations come from
 // the small QP/LP solvers of qp.c; the joint reactions are the 22 multipliers of Eq. 12 in
 // body coordinates, found by least squares, whose residual checks the whole balance.
+#include "dynamics.h"
+
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
 
 #include "data.h"
-#include "dynamics.h"
 #include "kinematics.h"
 #include "linalg.h"
 #include "muscle.h"
@@ -33,10 +34,10 @@ typedef struct critProps_ {
 } critProps;
 
 static const critProps kCriterion[ASW_CRIT_COUNT] = {
-#define CRIT_ROW_(id, nm, desc)                                                 \
-  [ASW_CRIT_##id] = {.name = (nm),                                              \
-                     .description = (desc),                                   \
-                     .is_demand = ASW_CRIT_##id == ASW_CRIT_MINMAX,             \
+#define CRIT_ROW_(id, nm, desc)                                     \
+  [ASW_CRIT_##id] = {.name = (nm),                                  \
+                     .description = (desc),                         \
+                     .is_demand = ASW_CRIT_##id == ASW_CRIT_MINMAX, \
                      .warm_nu = ASW_CRIT_##id == ASW_CRIT_QP || ASW_CRIT_##id == ASW_CRIT_POLY},
     ASW_CRITERION_LIST(CRIT_ROW_)
 #undef CRIT_ROW_
@@ -68,8 +69,7 @@ void asw_defaultLoadOption(aswLoadOption* o) {
   o->turn_dir = 1;
 }
 
-aswNum asw_steeringTorque(const aswSteering* s, aswNum t, aswNum theta, aswNum dtheta,
-                          aswNum dir) {
+aswNum asw_steeringTorque(const aswSteering* s, aswNum t, aswNum theta, aswNum dtheta, aswNum dir) {
   if (!s) return 0;
   aswNum T = dir * s->torque + s->stiffness * theta + s->damping * dtheta;
   if (s->friction != 0) {
@@ -108,7 +108,8 @@ aswNum asw_steeringTorque(const aswSteering* s, aswNum t, aswNum theta, aswNum d
 static void inertiaTimes(aswNum out[3], const aswNum R[9], const aswNum I[3], const aswNum w[3]) {
   aswNum wl[3];
   aswv_mulMatTVec3(wl, R, w);
-  for (int i = 0; i < 3; i++) wl[i] *= I[i];
+  for (int i = 0; i < 3; i++)
+    wl[i] *= I[i];
   aswv_mulMatVec3(out, R, wl);
 }
 
@@ -118,7 +119,8 @@ static void bodyWrenches(const aswModel* m, const aswFrame* f, aswNum F[ASW_NBOD
                          aswNum M[ASW_NBODY][3]) {
   for (int k = 0; k < ASW_NBODY; k++) {
     aswNum Iw[3], Idw[3], gyro[3];
-    for (int i = 0; i < 3; i++) F[k][i] = m->mass[k] * (f->acc[k][i] - m->gravity[i]);
+    for (int i = 0; i < 3; i++)
+      F[k][i] = m->mass[k] * (f->acc[k][i] - m->gravity[i]);
     inertiaTimes(Iw, f->bodies.R[k], m->inertia[k], f->omega[k]);
     inertiaTimes(Idw, f->bodies.R[k], m->inertia[k], f->domega[k]);
     aswv_cross3(gyro, f->omega[k], Iw);
@@ -144,6 +146,7 @@ static int sameCockpit(const aswCockpit* a, const aswCockpit* b) {
          memcmp(&a->knob_height, &b->knob_height, sizeof(aswNum)) == 0 &&
          memcmp(a->hand_axis, b->hand_axis, sizeof(a->hand_axis)) == 0 && a->side == b->side;
 }
+
 // NOLINTEND(bugprone-suspicious-memory-comparison)
 
 int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpit* c,
@@ -156,7 +159,8 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
   // when it left them for exactly this pose, wheel angle and cockpit, else computed here.
   // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bits on purpose, as above
   if (pc && pc->valid && memcmp(&pc->pose, &f->pose, sizeof(aswPose)) == 0 &&
-      memcmp(&pc->theta, &f->theta, sizeof(aswNum)) == 0 &&  // NOLINT(bugprone-suspicious-memory-comparison)
+      memcmp(&pc->theta, &f->theta, sizeof(aswNum)) ==
+          0 &&  // NOLINT(bugprone-suspicious-memory-comparison)
       sameCockpit(&pc->cockpit, c)) {
     if (pc->rcond < 1e-12) return -1;
     hit = 1;
@@ -201,9 +205,11 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
   aswNum wt[ASW_NGRIP] = {0}, y[ASW_NGRIP], pcv[3], tq[3], yq[ASW_NDOF] = {0};
   aswv_sub3(pcv, P->k.pP, P->g.center);
   aswv_cross3(tq, pcv, P->g.wheel_axis);
-  for (int i = 0; i < 3; i++) wt[i] = tq[i];
+  for (int i = 0; i < 3; i++)
+    wt[i] = tq[i];
   aswn_solveB(ns, wt, y);
-  for (int kb = 0; kb < ASW_NGRIP; kb++) yq[ns->cols[kb]] = y[kb];
+  for (int kb = 0; kb < ASW_NGRIP; kb++)
+    yq[ns->cols[kb]] = y[kb];
 
   // Muscles: moment arms over the coordinates that move one end only, active capacity F0 f1 f2
   // per unit activation and passive force F0 f3; rows Z^T r Fact and yq . r Fact of W directly
@@ -257,7 +263,8 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
     xn[i] = P->length[i] / m->mus[i].l0;
     vn[i] = P->vel[i] * ivs;
   }
-  for (int i = 0; i < n; i++) f12[i] = aswm_f1(xn[i]) * aswm_f2(vn[i]);
+  for (int i = 0; i < n; i++)
+    f12[i] = aswm_f1(xn[i]) * aswm_f2(vn[i]);
   for (int i = 0; i < n; i++) {
     P->Fact[i] = m->mus[i].F0 * f12[i];
     P->Fpas[i] = m->mus[i].F0 * aswm_f3(xn[i]);
@@ -283,7 +290,8 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
   }
 
   // Right-hand sides: r = tau_dyn - tau_pas; rows 0, 1 = Z^T r; row 2 = yq . r - T.
-  for (int j = 0; j < ASW_NDOF; j++) P->rhs[j] -= tpas[j];
+  for (int j = 0; j < ASW_NDOF; j++)
+    P->rhs[j] -= tpas[j];
   P->b[0] = P->b[1] = P->yr = 0;
   for (int j = 0; j < ASW_NDOF; j++) {
     P->b[0] += ASWN_Z(ns, j, 0) * P->rhs[j];
@@ -302,9 +310,8 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
   return hit;
 }
 
-
-aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
-                         const aswCockpit* c, const aswSteering* s, aswFrame* f) {
+aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o, const aswCockpit* c,
+                         const aswSteering* s, aswFrame* f) {
   if (!m || !d || !c || !f) return ASW_ERR_INVALID;
   aswLoadOption defo;
   if (!o) {
@@ -367,45 +374,46 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
   const int skip = !C->is_demand && f->demand > 1 + 1e-9;
   if (skip) {
     qi.status = ASW_SOLVE_INFEASIBLE;
-  } else switch (o->criterion) {
-    case ASW_CRIT_PAPER: {
-      // Warm start from the previous frame, as the paper does (Section 5). With the paper's
-      // fixed shift eps the scheme can stall where the feasible set is thin (demand near 1):
-      // it then continues from where it stopped with eps / 10 (docs/model.md §12).
-      const aswNum* a0 = d->paper_warm ? d->paper_a : NULL;
-      aswq_qpSolvePaper(a, &qi, Wt, bt, a0, 1, n, nrow, &qo);
-      if (qi.status != ASW_SOLVE_OPTIMAL) {
-        aswQpInfo q2;
-        aswQpOption q2o = qo;
-        q2o.paper_eps = qo.paper_eps / 10;
-        q2o.paper_maxiter = 100 * qo.paper_maxiter;
-        aswNum a1[ASW_MAXMUS];
-        memcpy(a1, a, sizeof(aswNum) * (size_t)n);
-        aswq_qpSolvePaper(a, &q2, Wt, bt, a1, 1, n, nrow, &q2o);
-        q2.iterations += qi.iterations;
-        qi = q2;
+  } else
+    switch (o->criterion) {
+      case ASW_CRIT_PAPER: {
+        // Warm start from the previous frame, as the paper does (Section 5). With the paper's
+        // fixed shift eps the scheme can stall where the feasible set is thin (demand near 1):
+        // it then continues from where it stopped with eps / 10 (docs/model.md §12).
+        const aswNum* a0 = d->paper_warm ? d->paper_a : NULL;
+        aswq_qpSolvePaper(a, &qi, Wt, bt, a0, 1, n, nrow, &qo);
+        if (qi.status != ASW_SOLVE_OPTIMAL) {
+          aswQpInfo q2;
+          aswQpOption q2o = qo;
+          q2o.paper_eps = qo.paper_eps / 10;
+          q2o.paper_maxiter = 100 * qo.paper_maxiter;
+          aswNum a1[ASW_MAXMUS];
+          memcpy(a1, a, sizeof(aswNum) * (size_t)n);
+          aswq_qpSolvePaper(a, &q2, Wt, bt, a1, 1, n, nrow, &q2o);
+          q2.iterations += qi.iterations;
+          qi = q2;
+        }
+        d->paper_warm = qi.status == ASW_SOLVE_OPTIMAL;
+        if (d->paper_warm) memcpy(d->paper_a, a, sizeof(aswNum) * (size_t)n);
+        break;
       }
-      d->paper_warm = qi.status == ASW_SOLVE_OPTIMAL;
-      if (d->paper_warm) memcpy(d->paper_a, a, sizeof(aswNum) * (size_t)n);
-      break;
+      case ASW_CRIT_MINMAX:
+        memcpy(a, ad, sizeof(aswNum) * (size_t)n);
+        qi.status = di.status;
+        qi.iterations = di.lp_iterations;
+        break;
+      case ASW_CRIT_POLY:
+        aswq_qpSolvePow(a, d->qp_nu, &qi, Wt, bt, 1, o->poly_p, n, nrow, &qo);
+        break;
+      case ASW_CRIT_QP:
+      default: {
+        // The demand LP has shown that activations in [0, 1] exist: no certificate tests.
+        aswQpOption qf = qo;
+        qf.known_feasible = di.status == ASW_SOLVE_OPTIMAL && f->demand <= 1;
+        aswq_qpSolve(a, d->qp_nu, &qi, Wt, bt, 1, n, nrow, &qf);
+        break;
+      }
     }
-    case ASW_CRIT_MINMAX:
-      memcpy(a, ad, sizeof(aswNum) * (size_t)n);
-      qi.status = di.status;
-      qi.iterations = di.lp_iterations;
-      break;
-    case ASW_CRIT_POLY:
-      aswq_qpSolvePow(a, d->qp_nu, &qi, Wt, bt, 1, o->poly_p, n, nrow, &qo);
-      break;
-    case ASW_CRIT_QP:
-    default: {
-      // The demand LP has shown that activations in [0, 1] exist: no certificate tests.
-      aswQpOption qf = qo;
-      qf.known_feasible = di.status == ASW_SOLVE_OPTIMAL && f->demand <= 1;
-      aswq_qpSolve(a, d->qp_nu, &qi, Wt, bt, 1, n, nrow, &qf);
-      break;
-    }
-  }
   if (!C->is_demand && qi.status != ASW_SOLVE_OPTIMAL) {
     // No activations in [0, 1] balance the load (or the solve failed): report the demand's
     // activations, which reach the smallest ceiling above 1 that balances it.
@@ -448,8 +456,10 @@ aswStatus asw_solveLoads(const aswModel* m, aswData* d, const aswLoadOption* o,
       // right-hand sides times k (b = dynamics - passive, so b_k = b - (1 - k) bpas).
       const aswNum ks = o->capacity_low_scale;
       aswNum Wk[3 * ASW_MAXMUS], bk[3], Tk = 0;
-      for (int i = 0; i < 3 * n; i++) Wk[i] = ks * Wt[i];
-      for (int r = 0; r < 3; r++) bk[r] = b3[r] - (1 - ks) * P->bpas[r];
+      for (int i = 0; i < 3 * n; i++)
+        Wk[i] = ks * Wt[i];
+      for (int r = 0; r < 3; r++)
+        bk[r] = b3[r] - (1 - ks) * P->bpas[r];
       aswCapacityInfo ck;
       aswq_capacity(&Tk, acap, &ck, &d->lp_capacity_low, Wk, bk, g3, n, 3, 0, &qo);
       f->capacity_low = ck.status == ASW_SOLVE_OPTIMAL ? Tk : 0;

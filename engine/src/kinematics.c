@@ -18,7 +18,6 @@ const int aswk_firstBody[ASW_NDOF] = {ASW_HUMERUS, ASW_HUMERUS, ASW_HUMERUS, ASW
 // Reference posture (Fig. 1): segment x = -Z (distal), y = +Y (medial), z = +X (anterior).
 const aswNum aswk_R0[9] = {0, 0, 1, 0, 1, 0, -1, 0, 0};
 
-
 void asw_referencePose(aswPose* p) {
   memset(p, 0, sizeof(*p));
   memcpy(p->Rh, aswk_R0, sizeof(aswk_R0));
@@ -53,7 +52,8 @@ void asw_quatFromRotation(aswNum q[4], const aswNum R[9]) {
     q[3] = 0.25 * s;
   }
   if (q[0] < 0) {
-    for (int i = 0; i < 4; i++) q[i] = -q[i];
+    for (int i = 0; i < 4; i++)
+      q[i] = -q[i];
   }
 }
 
@@ -133,7 +133,8 @@ void aswk_forward(const aswModel* m, const aswPose* p, aswKin* k) {
   aswv_copy3(k->axis[0], ex);
   aswv_copy3(k->axis[1], ey);
   aswv_copy3(k->axis[2], ez);
-  for (int i = 0; i < 3; i++) aswv_copy3(k->org[i], k->pO);
+  for (int i = 0; i < 3; i++)
+    aswv_copy3(k->org[i], k->pO);
   aswv_col3(k->axis[3], Rh, 1);
   aswv_copy3(k->org[3], k->pB);
   aswv_mulMatVec3(k->axis[4], Ru, ac);
@@ -217,8 +218,7 @@ static inline void column(const aswNum* R, int c, aswNum v[3]) {
 }
 
 // s a_i . b_j and its gradient s b_j x a_i for increments of B (A = NULL: the identity).
-static inline aswNum entryG(const aswNum* A, int i, const aswNum* B, int j, aswNum s,
-                            aswNum g[3]) {
+static inline aswNum entryG(const aswNum* A, int i, const aswNum* B, int j, aswNum s, aswNum g[3]) {
   aswNum a[3], bj[3];
   column(A, i, a);
   column(B, j, bj);
@@ -231,7 +231,8 @@ static inline aswNum entryG(const aswNum* A, int i, const aswNum* B, int j, aswN
 static inline aswNum atan2G(aswNum y, const aswNum gy[3], aswNum x, const aswNum gx[3],
                             aswNum w[3]) {
   const aswNum inv = 1 / (x * x + y * y);
-  for (int c = 0; c < 3; c++) w[c] = (x * gy[c] - y * gx[c]) * inv;
+  for (int c = 0; c < 3; c++)
+    w[c] = (x * gy[c] - y * gx[c]) * inv;
   return aswf_atan2(y, x);
 }
 
@@ -240,13 +241,14 @@ static inline aswNum asinG(aswNum x, const aswNum gx[3], aswNum w[3]) {
   if (x > 1) x = 1;
   if (x < -1) x = -1;
   const aswNum inv = 1 / sqrt(aswv_max((1 - x) * (1 + x), 1e-300));
-  for (int c = 0; c < 3; c++) w[c] = gx[c] * inv;
+  for (int c = 0; c < 3; c++)
+    w[c] = gx[c] * inv;
   return aswf_asin(x);
 }
 
 // Proximal and distal body of each angle (alpha_1..3: the trunk and the humerus).
 static const int angleBodies[ASW_NANGLE][2] = {
-    {-1, ASW_HUMERUS},         {-1, ASW_HUMERUS},        {-1, ASW_HUMERUS},
+    {-1, ASW_HUMERUS},         {-1, ASW_HUMERUS},         {-1, ASW_HUMERUS},
     {ASW_HUMERUS, ASW_ULNA},   {ASW_HUMERUS, ASW_RADIUS}, {ASW_HUMERUS, ASW_RADIUS},
     {ASW_HUMERUS, ASW_RADIUS}, {ASW_RADIUS, ASW_HAND},    {ASW_RADIUS, ASW_HAND}};
 
@@ -308,7 +310,8 @@ void asw_angles(const aswModel* m, const aswBodies* b, aswNum alpha[ASW_NANGLE],
   memset(dalpha, 0, sizeof(aswNum) * ASW_NANGLE * ASW_NQ);
   for (int i = 0; i < ASW_NANGLE; i++) {
     for (int k = 0; k < ASW_NBODY; k++) {
-      for (int c = 0; c < 3; c++) dalpha[i * ASW_NQ + 6 * k + 3 + c] = dphi[i][k][c];
+      for (int c = 0; c < 3; c++)
+        dalpha[i * ASW_NQ + 6 * k + 3 + c] = dphi[i][k][c];
     }
   }
 }
@@ -349,7 +352,8 @@ aswNum aswk_ergonomicGrad(const aswModel* m, const aswKin* k, aswNum alpha[ASW_N
     el[c] = dH[3] * w[3][c] + fa[c];
     wr[c] = dH[7] * w[7][c] + dH[8] * w[8][c];
   }
-  for (int j = 0; j < 3; j++) grad[j] = aswv_dot3(sh, k->axis[j]);
+  for (int j = 0; j < 3; j++)
+    grad[j] = aswv_dot3(sh, k->axis[j]);
   grad[3] = aswv_dot3(el, k->axis[3]);
   grad[4] = aswv_dot3(fa, k->axis[4]);
   grad[5] = aswv_dot3(wr, k->axis[5]);
@@ -370,10 +374,10 @@ typedef struct {
 } AngleDef;
 
 static const AngleDef angleDefs[ASW_NANGLE] = {
-    {-1, ASW_HUMERUS, 0, 0, 0, 2, 0, 1, -1},          {-1, ASW_HUMERUS, 0, 1, 2, 1, 1, 1, 1},
-    {-1, ASW_HUMERUS, 1, 0, 0, 1, 0, 0, 1},           {ASW_HUMERUS, ASW_ULNA, 0, 2, 0, 0, 0, -1, 1},
-    {ASW_HUMERUS, ASW_RADIUS, 0, 2, 0, 0, 0, -1, 1},  {ASW_HUMERUS, ASW_RADIUS, 1, 0, 0, 1, 0, 0, 1},
-    {ASW_HUMERUS, ASW_RADIUS, 0, 1, 2, 1, 1, -1, 1},  {ASW_RADIUS, ASW_HAND, 0, 0, 2, 2, 2, 1, 1},
+    {-1, ASW_HUMERUS, 0, 0, 0, 2, 0, 1, -1},         {-1, ASW_HUMERUS, 0, 1, 2, 1, 1, 1, 1},
+    {-1, ASW_HUMERUS, 1, 0, 0, 1, 0, 0, 1},          {ASW_HUMERUS, ASW_ULNA, 0, 2, 0, 0, 0, -1, 1},
+    {ASW_HUMERUS, ASW_RADIUS, 0, 2, 0, 0, 0, -1, 1}, {ASW_HUMERUS, ASW_RADIUS, 1, 0, 0, 1, 0, 0, 1},
+    {ASW_HUMERUS, ASW_RADIUS, 0, 1, 2, 1, 1, -1, 1}, {ASW_RADIUS, ASW_HAND, 0, 0, 2, 2, 2, 1, 1},
     {ASW_RADIUS, ASW_HAND, 0, 1, 0, 1, 1, 1, 1}};
 
 // An entry E = s a . b of a relative rotation with its gradient g = s b x a.
@@ -395,7 +399,8 @@ static inline void entryRate(const Entry* e, const aswNum g[3], const aswNum wa[
                              const aswNum wb[3], const aswNum rel[3], aswNum* dE, aswNum dg[3]) {
   const aswNum wba = aswv_dot3(wb, e->a), wab = aswv_dot3(wa, e->b);
   *dE = aswv_dot3(rel, g);
-  for (int c = 0; c < 3; c++) dg[c] = e->s * (e->b[c] * wba - e->a[c] * wab - rel[c] * e->ab);
+  for (int c = 0; c < 3; c++)
+    dg[c] = e->s * (e->b[c] * wba - e->a[c] * wab - rel[c] * e->ab);
 }
 
 // Angular velocity Om_b and moment M_b of every body for joint rates z (point velocities
@@ -404,7 +409,8 @@ static void bodyRates(const aswKin* k, const aswNum mu[ASW_NDOF][3], const aswNu
                       aswNum Om[ASW_NBODY][3], aswNum Mb[ASW_NBODY][3]) {
   for (int c = 0; c < 3; c++) {
     aswNum o = 0, mm = 0;
-    for (int j = 0; j < 3; j++) o += k->axis[j][c] * z[j], mm += mu[j][c] * z[j];
+    for (int j = 0; j < 3; j++)
+      o += k->axis[j][c] * z[j], mm += mu[j][c] * z[j];
     Om[ASW_HUMERUS][c] = o, Mb[ASW_HUMERUS][c] = mm;
     o += k->axis[3][c] * z[3], mm += mu[3][c] * z[3];
     Om[ASW_ULNA][c] = o, Mb[ASW_ULNA][c] = mm;
@@ -417,7 +423,8 @@ static void bodyRates(const aswKin* k, const aswNum mu[ASW_NDOF][3], const aswNu
 }
 
 void aswk_jointMoments(const aswKin* k, aswNum mu[ASW_NDOF][3]) {
-  for (int j = 0; j < ASW_NDOF; j++) aswv_cross3(mu[j], k->org[j], k->axis[j]);
+  for (int j = 0; j < ASW_NDOF; j++)
+    aswv_cross3(mu[j], k->org[j], k->axis[j]);
 }
 
 void aswk_bodyRates(const aswKin* k, const aswNum z[ASW_NDOF], aswNum om[ASW_NBODY][3],
@@ -434,8 +441,7 @@ void aswk_bodyRates(const aswKin* k, const aswNum z[ASW_NDOF], aswNum om[ASW_NBO
 #define ASWK_MAXDIR 8
 
 void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip,
-                         const aswNum lam[ASW_NGRIP], const aswNum* alpha0,
-                         const aswNum (*w0)[3],
+                         const aswNum lam[ASW_NGRIP], const aswNum* alpha0, const aswNum (*w0)[3],
                          const aswNum z[][ASW_NDOF], int nd, aswNum Kz[][ASW_NDOF]) {
   const aswBodies* bd = &k->b;
   aswNum alpha[ASW_NANGLE], w[ASW_NANGLE][3], dH[ASW_NANGLE], d2H[ASW_NANGLE];
@@ -458,7 +464,8 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
   for (int q0 = 0; q0 < nd; q0 += ASWK_MAXDIR) {
     const int nq = nd - q0 < ASWK_MAXDIR ? nd - q0 : ASWK_MAXDIR;
     aswNum Om[ASWK_MAXDIR][ASW_NBODY][3], Mb[ASWK_MAXDIR][ASW_NBODY][3];
-    for (int q = 0; q < nq; q++) bodyRates(k, (const aswNum(*)[3])mu, z[q0 + q], Om[q], Mb[q]);
+    for (int q = 0; q < nq; q++)
+      bodyRates(k, (const aswNum(*)[3])mu, z[q0 + q], Om[q], Mb[q]);
 
     // Rates of the group sums of aswk_ergonomicGrad (shoulder, elbow, forearm, wrist):
     // d(dH_i w_i) = H_i'' dalpha_i w_i + dH_i dw_i, dalpha_i = w_i . (Om_distal - Om_proximal).
@@ -501,7 +508,8 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
         if (ad->isAsin) {
           // w = g / sqrt(1 - x^2): dw = dg / sqrt(1 - x^2) + g x dx / (1 - x^2)^(3/2).
           const aswNum xdx = x * dx * ic2;
-          for (int c = 0; c < 3; c++) dw[c] = (dgx[c] + gx[c] * xdx) * ic;
+          for (int c = 0; c < 3; c++)
+            dw[c] = (dgx[c] + gx[c] * xdx) * ic;
         } else {
           // w = (x gy - y gx) / r2: dw = (dx gy + x dgy - dy gx - y dgx - 2 w (x dx + y dy)) / r2.
           aswNum dy, dgy[3];
@@ -512,7 +520,8 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
           }
         }
         const aswNum da = d2H[i] * aswv_dot3(w[i], rel);
-        for (int c = 0; c < 3; c++) dS[q][gi][c] += da * w[i][c] + dH[i] * dw[c];
+        for (int c = 0; c < 3; c++)
+          dS[q][gi][c] += da * w[i][c] + dH[i] * dw[c];
       }
     }
 
@@ -521,10 +530,10 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
     // Om x axis_j for the body the axis is fixed in, dQ_j = (V_hand(P) - V(org_j)) x lam_P +
     // (Om_hand x u) x tau.
     static const int group[ASW_NDOF] = {0, 0, 0, 1, 2, 3, 3};
-    static const int axisBody[ASW_NDOF] = {-1, -1, -1, ASW_HUMERUS, ASW_ULNA, ASW_RADIUS,
-                                           ASW_HAND};
-    static const int orgBody[ASW_NDOF] = {-1, -1, -1, ASW_HUMERUS, ASW_HUMERUS, ASW_RADIUS,
-                                          ASW_RADIUS};  // the shoulder axes pass through O = 0
+    static const int axisBody[ASW_NDOF] = {-1, -1, -1, ASW_HUMERUS, ASW_ULNA, ASW_RADIUS, ASW_HAND};
+    static const int orgBody[ASW_NDOF] = {
+        -1,          -1,         -1,        ASW_HUMERUS,
+        ASW_HUMERUS, ASW_RADIUS, ASW_RADIUS};  // the shoulder axes pass through O = 0
     aswNum S[4][3], u[3], tau[3], uxt[3], T[ASW_NDOF][3];
     for (int c = 0; c < 3; c++) {
       S[0][c] = dH[0] * w[0][c] + dH[1] * w[1][c] + dH[2] * w[2][c];
@@ -540,11 +549,13 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
       aswNum d[3], Q[3];
       aswv_sub3(d, k->pP, k->org[j]);
       aswv_cross3(Q, d, lp);
-      for (int c = 0; c < 3; c++) T[j][c] = S[group[j]][c] + Q[c] + uxt[c];
+      for (int c = 0; c < 3; c++)
+        T[j][c] = S[group[j]][c] + Q[c] + uxt[c];
     }
     for (int q = 0; q < nq; q++) {
       aswNum vP[3], du[3], duxt[3];
-      for (int c = 0; c < 3; c++) dS[q][1][c] += dS[q][2][c];  // the elbow group holds the forearm's
+      for (int c = 0; c < 3; c++)
+        dS[q][1][c] += dS[q][2][c];  // the elbow group holds the forearm's
       aswv_cross3(vP, Om[q][ASW_HAND], k->pP);
       aswv_add3(vP, vP, Mb[q][ASW_HAND]);
       aswv_cross3(du, Om[q][ASW_HAND], u);
@@ -560,7 +571,8 @@ void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip
         }
         aswv_cross3(dQ, d, lp);
         aswNum r = 0;
-        for (int c = 0; c < 3; c++) r += k->axis[j][c] * (dS[q][group[j]][c] + dQ[c] + duxt[c]);
+        for (int c = 0; c < 3; c++)
+          r += k->axis[j][c] * (dS[q][group[j]][c] + dQ[c] + duxt[c]);
         if (axisBody[j] >= 0) {
           aswv_cross3(dax, Om[q][axisBody[j]], k->axis[j]);
           r += aswv_dot3(dax, T[j]);
@@ -630,6 +642,7 @@ void asw_constraints(const aswModel* m, const aswBodies* b, const aswGrip* grip,
               {ASW_HUMERUS, m->pB_h, ASW_ULNA, m->pB_u},
               {ASW_HUMERUS, m->pA_h, ASW_RADIUS, m->pA_r},
               {ASW_RADIUS, m->pD_r, ASW_HAND, m->pD_p}};
+
   const int rowOf[4] = {0, 3, 8, 13};
   for (int j = 0; j < 4; j++) {
     aswv_mulMatVec3(Rs1, b->R[pts[j].b1], pts[j].s1);
@@ -675,10 +688,12 @@ void asw_constraints(const aswModel* m, const aswBodies* b, const aswGrip* grip,
     if (phiq) {
       aswNum* row = ROW(r);
       rowPoint(row, ASW_RADIUS, Rs1, ev[j], 1);
-      for (int i = 0; i < 3; i++) row[6 * ASW_ULNA + i] -= ev[j][i];
+      for (int i = 0; i < 3; i++)
+        row[6 * ASW_ULNA + i] -= ev[j][i];
       // d(d . e)/dphi_u = e x d  (e rotates with the ulna)
       aswv_cross3(tmp, ev[j], d);
-      for (int i = 0; i < 3; i++) row[6 * ASW_ULNA + 3 + i] += tmp[i];
+      for (int i = 0; i < 3; i++)
+        row[6 * ASW_ULNA + 3 + i] += tmp[i];
     }
   }
 
@@ -704,9 +719,11 @@ void asw_constraints(const aswModel* m, const aswBodies* b, const aswGrip* grip,
   if (phiq) {
     // d(u . t)/dphi_p = u x t
     aswv_cross3(tmp, u, t1);
-    for (int i = 0; i < 3; i++) ROW(20)[6 * ASW_HAND + 3 + i] = tmp[i];
+    for (int i = 0; i < 3; i++)
+      ROW(20)[6 * ASW_HAND + 3 + i] = tmp[i];
     aswv_cross3(tmp, u, t2);
-    for (int i = 0; i < 3; i++) ROW(21)[6 * ASW_HAND + 3 + i] = tmp[i];
+    for (int i = 0; i < 3; i++)
+      ROW(21)[6 * ASW_HAND + 3 + i] = tmp[i];
   }
 #undef ROW
 }
@@ -718,7 +735,8 @@ void aswk_grip(const aswKin* k, const aswGrip* grip, aswNum g[ASW_NGRIP], aswNum
   aswNum u[3];
   const aswNum *t1 = grip->tangent, *t2 = grip->t2;
   aswv_mulMatVec3(u, k->b.R[ASW_HAND], grip->hand_axis);
-  for (int c = 0; c < 3; c++) g[c] = k->pP[c] - grip->point[c];
+  for (int c = 0; c < 3; c++)
+    g[c] = k->pP[c] - grip->point[c];
   g[3] = aswv_dot3(u, t1);
   g[4] = aswv_dot3(u, t2);
   if (!G) return;
@@ -730,7 +748,8 @@ void aswk_grip(const aswKin* k, const aswGrip* grip, aswNum g[ASW_NGRIP], aswNum
     aswNum d[3], v[3];
     aswv_sub3(d, k->pP, k->org[j]);
     aswv_cross3(v, k->axis[j], d);
-    for (int c = 0; c < 3; c++) G[c * ASW_NDOF + j] = v[c];
+    for (int c = 0; c < 3; c++)
+      G[c * ASW_NDOF + j] = v[c];
     G[3 * ASW_NDOF + j] = aswv_dot3(k->axis[j], ut1);
     G[4 * ASW_NDOF + j] = aswv_dot3(k->axis[j], ut2);
   }
@@ -757,7 +776,8 @@ void asw_mirrorRotation(aswNum out[9], const aswNum in[9]) {
   static const aswNum s[3] = {1, -1, 1};
   aswNum tmp[9];
   for (int i = 0; i < 3; i++) {
-    for (int j = 0; j < 3; j++) tmp[3 * i + j] = s[i] * in[3 * i + j] * s[j];
+    for (int j = 0; j < 3; j++)
+      tmp[3 * i + j] = s[i] * in[3 * i + j] * s[j];
   }
   memcpy(out, tmp, sizeof(tmp));
 }

@@ -16,8 +16,8 @@
 
 typedef struct aswKin_ {
   aswBodies b;
-  aswNum axis[ASW_NDOF][3];  // unit axis of each joint coordinate, global
-  aswNum org[ASW_NDOF][3];   // a point on the axis, global [m]
+  aswNum axis[ASW_NDOF][3];                         // unit axis of each joint coordinate, global
+  aswNum org[ASW_NDOF][3];                          // a point on the axis, global [m]
   aswNum pO[3], pA[3], pB[3], pC[3], pD[3], pP[3];  // joint points, global [m]
 } aswKin;
 
@@ -50,9 +50,8 @@ aswNum aswk_ergonomicGrad(const aswModel* m, const aswKin* k, aswNum alpha[ASW_N
 // alpha0, w0 (nullable, both or neither): the angles and the gradients aswk_ergonomicGrad
 // returned at k, which saves computing them again.
 void aswk_lagrangianRate(const aswModel* m, const aswKin* k, const aswGrip* grip,
-                         const aswNum lam[ASW_NGRIP], const aswNum* alpha0,
-                         const aswNum (*w0)[3], const aswNum z[][ASW_NDOF], int nd,
-                         aswNum Kz[][ASW_NDOF]);
+                         const aswNum lam[ASW_NGRIP], const aswNum* alpha0, const aswNum (*w0)[3],
+                         const aswNum z[][ASW_NDOF], int nd, aswNum Kz[][ASW_NDOF]);
 
 // Angle derivatives with respect to the global rotation increments of each body:
 // dphi[i][body][3] (9 x 4 x 3). Shared by the body- and joint-coordinate versions.

@@ -170,7 +170,8 @@ static aswNum lpReducedCost(const lpWork* w, int j) {
   // y is the basis solve's, set for i < m before any reduced cost is asked for.
   if (j >= w->n) return dj - w->y[j - w->n] * w->sgn[j - w->n];
   for (int i = 0; i < w->m; i++)
-    dj -= w->y[i] * w->A[i * w->n + j];  // NOLINT(clang-analyzer-core.UndefinedBinaryOperatorResult)
+    dj -=
+        w->y[i] * w->A[i * w->n + j];  // NOLINT(clang-analyzer-core.UndefinedBinaryOperatorResult)
   return dj;
 }
 
@@ -635,4 +636,3 @@ aswStatus aswq_lpSolveWarm(aswNum* x, aswNum* y, aswNum* d, aswLpInfo* info, asw
   aswq_lpSolveCore(x, y, d, info, basis, cost, A, b, l, u, m, n, opt, sp, sd, 1);
   return ASW_OK;
 }
-

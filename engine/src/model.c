@@ -76,9 +76,8 @@ static aswStatus checkMuscles(const aswModel* m, aswError* err) {
                        u->name, u->l0);
     }
     if (!isfinite(u->F0_scale) || !(u->F0_scale > 0)) {
-      return checkFail(err, ASW_ERR_RANGE,
-                       "muscle %d '%s': F0_scale = %g (must be finite and > 0)", i, u->name,
-                       u->F0_scale);
+      return checkFail(err, ASW_ERR_RANGE, "muscle %d '%s': F0_scale = %g (must be finite and > 0)",
+                       i, u->name, u->F0_scale);
     }
     if (!isfinite(u->F0) || !(u->F0 >= 0)) {
       return checkFail(err, ASW_ERR_RANGE, "muscle %d '%s': F0 = %g N (must be finite and >= 0)", i,
@@ -154,8 +153,8 @@ aswStatus asw_checkModel(const aswModel* m, aswError* err) {
     if (fabs(ab[0]) > tol || fabs(ab[2]) > tol || fabs(ab[1]) < tol) {
       return checkFail(err, ASW_ERR_INVALID,
                        "humerus points A and B must differ only in y (the elbow axis is the "
-                       "humerus y axis): A - B = [%g, %g, %g] mm", aswu_toMm(ab[0]),
-                       aswu_toMm(ab[1]), aswu_toMm(ab[2]));
+                       "humerus y axis): A - B = [%g, %g, %g] mm",
+                       aswu_toMm(ab[0]), aswu_toMm(ab[1]), aswu_toMm(ab[2]));
     }
     aswNum dc[3];
     for (int i = 0; i < 3; i++) {
@@ -164,7 +163,8 @@ aswStatus asw_checkModel(const aswModel* m, aswError* err) {
     if (fabs(dc[1]) > tol || fabs(dc[2]) > tol) {
       return checkFail(err, ASW_ERR_INVALID,
                        "radius point C must lie on the ulna axis in the reference posture: it is "
-                       "%g mm (y) and %g mm (z) off it", aswu_toMm(dc[1]), aswu_toMm(dc[2]));
+                       "%g mm (y) and %g mm (z) off it",
+                       aswu_toMm(dc[1]), aswu_toMm(dc[2]));
     }
   }
   if (!isfinite(m->vel_scale) || !(m->vel_scale > 0)) {

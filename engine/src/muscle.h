@@ -104,7 +104,8 @@ static inline void aswm_arms(const aswModel* m, const aswKin* k, const aswNum mu
   const int end = m->mus[i].body[1] > m->mus[i].body[0] ? 1 : 0;  // the distal end
   aswNum c[3];
   aswv_cross3(c, mp->p[end], mp->e);
-  for (int j = 0; j < ASW_NDOF; j++) arm[j] = 0;
+  for (int j = 0; j < ASW_NDOF; j++)
+    arm[j] = 0;
   for (int j = j0; j < j0 + nj; j++) {
     const aswNum dl = aswv_dot3(k->axis[j], c) + aswv_dot3(mu[j], mp->e);
     arm[j] = end ? -dl : dl;  // r = -dl/dx; an origin on the distal body lengthens as it moves

@@ -11,8 +11,8 @@ _Static_assert(ASW_NGRIP == 5, "the null-space solves are written out for five g
 // scalars for the 5 x 5 basis: with loops, the vectorizer read each just-stored entry back
 // from memory as part of a wider load, which stalls on store forwarding at every step of the
 // chain.
-static inline void upperSolve(const aswNum (*W)[ASW_NDOF], const aswNum* id, aswNum t0,
-                              aswNum t1, aswNum t2, aswNum t3, aswNum t4, aswNum u[ASW_NGRIP]) {
+static inline void upperSolve(const aswNum (*W)[ASW_NDOF], const aswNum* id, aswNum t0, aswNum t1,
+                              aswNum t2, aswNum t3, aswNum t4, aswNum u[ASW_NGRIP]) {
   const aswNum u4 = t4 * id[4];
   const aswNum u3 = (t3 - W[3][4] * u4) * id[3];
   const aswNum u2 = (t2 - W[2][3] * u3 - W[2][4] * u4) * id[2];
@@ -37,8 +37,10 @@ void aswn_solveB(const NullSpace* ns, const aswNum b[ASW_NGRIP], aswNum y[ASW_NG
 
 aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
   memcpy(ns->W, G, sizeof(ns->W));
-  for (int i = 0; i < ASW_NGRIP; i++) ns->rows[i] = i;
-  for (int j = 0; j < ASW_NDOF; j++) ns->cols[j] = j;
+  for (int i = 0; i < ASW_NGRIP; i++)
+    ns->rows[i] = i;
+  for (int j = 0; j < ASW_NDOF; j++)
+    ns->cols[j] = j;
   aswNum umax = 0, umin = (aswNum)INFINITY;
   for (int k = 0; k < ASW_NGRIP; k++) {
     // Column pivoting within row k (rows keep their order): 25 comparisons instead of 85.
@@ -67,7 +69,8 @@ aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
     for (int i = k + 1; i < ASW_NGRIP; i++) {
       aswNum f = ns->W[i][k] * ip;
       ns->W[i][k] = f;
-      for (int j = k + 1; j < ASW_NDOF; j++) ns->W[i][j] -= f * ns->W[k][j];
+      for (int j = k + 1; j < ASW_NDOF; j++)
+        ns->W[i][j] -= f * ns->W[k][j];
     }
   }
   // Null-space basis: free coordinate = 1, basic ones from U_B y = -U_free (the elimination
@@ -82,7 +85,8 @@ aswNum aswn_factor(NullSpace* ns, const aswNum G[ASW_NGRIP * ASW_NDOF]) {
   // z0 = (a, 1, 0) / |(a, 1, 0)|; z1 = w / |w|, w = (b, 0, 1) - (z0 . (b, 0, 1)) z0 (entries in
   // the order of cols).
   aswNum saa = 1, sab = 0;
-  for (int k = 0; k < ASW_NGRIP; k++) saa += a[k] * a[k], sab += a[k] * b[k];
+  for (int k = 0; k < ASW_NGRIP; k++)
+    saa += a[k] * a[k], sab += a[k] * b[k];
   const aswNum n0 = 1 / sqrt(saa), d = sab * n0 * n0;  // w = (b, 0, 1) - d (a, 1, 0)
   aswNum sww = 1 + d * d;
   for (int k = 0; k < ASW_NGRIP; k++) {
@@ -126,9 +130,11 @@ void aswn_multipliers(const NullSpace* ns, const aswNum grad[ASW_NDOF], aswNum l
 // A step with G p = -g that moves only the basic coordinates.
 void aswn_rangeStep(const NullSpace* ns, const aswNum g[ASW_NGRIP], aswNum p[ASW_NDOF]) {
   aswNum b[ASW_NGRIP], y[ASW_NGRIP];
-  for (int i = 0; i < ASW_NGRIP; i++) b[i] = -g[i];
+  for (int i = 0; i < ASW_NGRIP; i++)
+    b[i] = -g[i];
   aswn_solveB(ns, b, y);
-  for (int i = 0; i < ASW_NDOF; i++) p[i] = 0;
-  for (int k = 0; k < ASW_NGRIP; k++) p[ns->cols[k]] = y[k];
+  for (int i = 0; i < ASW_NDOF; i++)
+    p[i] = 0;
+  for (int k = 0; k < ASW_NGRIP; k++)
+    p[ns->cols[k]] = y[k];
 }
-

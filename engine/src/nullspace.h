@@ -20,7 +20,7 @@ typedef struct aswNullSpace_ {
 } aswNullSpace;
 
 #define ASWN_LU(ns, i, j) ((ns)->W[i][j])
-#define ASWN_Z(ns, i, j) ((ns)->Z[(i)*2 + (j)])  // null-space basis entry (7 x 2)
+#define ASWN_Z(ns, i, j)  ((ns)->Z[(i)*2 + (j)])  // null-space basis entry (7 x 2)
 
 
 // Factor G; returns min |U_ii| / max |U_ii| (0 when singular).

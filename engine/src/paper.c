@@ -80,4 +80,3 @@ aswStatus aswq_qpSolvePaper(aswNum* a, aswQpInfo* info, const aswNum* W, const a
   fillInfo(info, status, it, res, scale, aa, c, n, NULL, k);
   return ASW_OK;
 }
-

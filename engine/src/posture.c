@@ -22,31 +22,31 @@
 // Tolerances and step limits of the solver's phases (docs/model.md §7). The ones a user may
 // want to change are in aswOption (asw_defaultOption); these are the solver's own.
 // Cold start, approach (Levenberg-Marquardt on point and axis):
-#define APPROACH_MU0 1e-3          // initial damping
-#define APPROACH_MU_MIN 1e-9       // smallest damping after successful steps
+#define APPROACH_MU0         1e-3  // initial damping
+#define APPROACH_MU_MIN      1e-9  // smallest damping after successful steps
 #define APPROACH_AXIS_WEIGHT 0.3   // weight of the hand-axis residual against the point's [m]
-#define APPROACH_DONE 1e-6         // residual at which the approach ends [m]
-#define COLD_STEP_MAX 0.5          // largest joint step of the approach and restoration [rad]
+#define APPROACH_DONE        1e-6  // residual at which the approach ends [m]
+#define COLD_STEP_MAX        0.5   // largest joint step of the approach and restoration [rad]
 // Cold start, restoration (Gauss-Newton on the grip equations):
-#define RESTORE_TOL 1e-9           // grip residual reached [m]
-#define RESTORE_RCOND 1e-9         // smallest reciprocal condition of the grip Jacobian
+#define RESTORE_TOL   1e-9  // grip residual reached [m]
+#define RESTORE_RCOND 1e-9  // smallest reciprocal condition of the grip Jacobian
 // SQP:
-#define SQP_RCOND 1e-10            // the grip Jacobian counts as singular below this
-#define SQP_HESS_STEP 1e-6         // differencing step of the reduced Hessian [rad]
-#define SQP_REFRESH_STEP 1e-3      // the carried curvature is refreshed after steps above [rad]
-#define SQP_EIG_FLOOR 1e-6         // smallest eigenvalue of B, relative to its largest (>= 1)
-#define SQP_CROSS_MIN 1e-13        // range steps below this need no cross term [rad]
-#define SQP_CROSS_MAX 1e-2         // ... and above it are far from the solution: none either
-#define SQP_STEP_MAX 0.3           // largest joint step [rad]
-#define ARMIJO 1e-4                // sufficient decrease of the merit function
-#define MERIT_SLOPE_ZERO 1e-13     // a merit slope below this is rounding: full step accepted
+#define SQP_RCOND        1e-10  // the grip Jacobian counts as singular below this
+#define SQP_HESS_STEP    1e-6   // differencing step of the reduced Hessian [rad]
+#define SQP_REFRESH_STEP 1e-3   // the carried curvature is refreshed after steps above [rad]
+#define SQP_EIG_FLOOR    1e-6   // smallest eigenvalue of B, relative to its largest (>= 1)
+#define SQP_CROSS_MIN    1e-13  // range steps below this need no cross term [rad]
+#define SQP_CROSS_MAX    1e-2   // ... and above it are far from the solution: none either
+#define SQP_STEP_MAX     0.3    // largest joint step [rad]
+#define ARMIJO           1e-4   // sufficient decrease of the merit function
+#define MERIT_SLOPE_ZERO 1e-13  // a merit slope below this is rounding: full step accepted
 // Statuses and derivatives:
-#define LIMIT_TOL 1e-9             // an angle this far past its Table 1 limit exceeds it [rad]
-#define SERIES_NOISE 1e-12         // floor of the series-order test of the path derivatives
-#define PIVOT_ZERO 1e-300          // a pivot of the path-derivative fit below this is zero
-#define REACH_EDGE 1e-12           // the knob beyond (1 - this) of the maximal reach is out
-#define BRANCH_GAIN 1e-6           // a cold restart must lower H by this to be taken
-#define STRICT_MIN 1e-12           // det B above this x tr(B)^2: a strict minimum
+#define LIMIT_TOL    1e-9    // an angle this far past its Table 1 limit exceeds it [rad]
+#define SERIES_NOISE 1e-12   // floor of the series-order test of the path derivatives
+#define PIVOT_ZERO   1e-300  // a pivot of the path-derivative fit below this is zero
+#define REACH_EDGE   1e-12   // the knob beyond (1 - this) of the maximal reach is out
+#define BRANCH_GAIN  1e-6    // a cold restart must lower H by this to be taken
+#define STRICT_MIN   1e-12   // det B above this x tr(B)^2: a strict minimum
 
 void asw_defaultOption(aswOption* opt) {
   opt->posture_tol = 1e-9;
@@ -86,8 +86,8 @@ typedef struct {
   aswKin k;
   aswNum alpha[ASW_NANGLE];
   aswNum H;
-  aswNum grad[ASW_NDOF];            // dH/dx
-  aswNum w[ASW_NANGLE][3];          // d alpha_i / d phi of the angle's distal body
+  aswNum grad[ASW_NDOF];    // dH/dx
+  aswNum w[ASW_NANGLE][3];  // d alpha_i / d phi of the angle's distal body
   aswNum g[ASW_NGRIP];
   aswNum G[ASW_NGRIP * ASW_NDOF];
 } Eval;
@@ -105,13 +105,15 @@ static void evaluate(const aswModel* m, const Target* tg, const aswPose* p, Eval
 
 static aswNum norm(const aswNum* v, int n) {
   aswNum s = 0;
-  for (int i = 0; i < n; i++) s += v[i] * v[i];
+  for (int i = 0; i < n; i++)
+    s += v[i] * v[i];
   return sqrt(s);
 }
 
 static aswNum norm1(const aswNum* v, int n) {
   aswNum s = 0;
-  for (int i = 0; i < n; i++) s += fabs(v[i]);
+  for (int i = 0; i < n; i++)
+    s += fabs(v[i]);
   return s;
 }
 
@@ -119,7 +121,8 @@ static aswNum norm1(const aswNum* v, int n) {
 static void lagGrad(const Eval* e, const aswNum lam[ASW_NGRIP], aswNum out[ASW_NDOF]) {
   for (int j = 0; j < ASW_NDOF; j++) {
     aswNum s = e->grad[j];  // NOLINT(clang-analyzer-core.uninitialized.Assign): set by evaluate
-    for (int i = 0; i < ASW_NGRIP; i++) s += e->G[i * ASW_NDOF + j] * lam[i];
+    for (int i = 0; i < ASW_NGRIP; i++)
+      s += e->G[i * ASW_NDOF + j] * lam[i];
     out[j] = s;
   }
 }
@@ -138,7 +141,8 @@ static void reducedGradChange(const aswModel* m, const Target* tg, const aswPose
   lagGrad(ep, lam, glj);
   for (int r = 0; r < 2; r++) {
     aswNum sum = 0;
-    for (int i = 0; i < ASW_NDOF; i++) sum += ASWN_Z(ns, i, r) * (glj[i] - gl[i]);
+    for (int i = 0; i < ASW_NDOF; i++)
+      sum += ASWN_Z(ns, i, r) * (glj[i] - gl[i]);
     out[r] = sum;
   }
 }
@@ -181,11 +185,13 @@ static void approach(const aswModel* m, const Target* tg, aswPose* p, int maxit,
     aswNum A[ASW_NDOF * ASW_NDOF], b[ASW_NDOF];
     for (int i = 0; i < ASW_NDOF; i++) {
       aswNum s = 0;
-      for (int c = 0; c < 6; c++) s += J[c * ASW_NDOF + i] * r[c];
+      for (int c = 0; c < 6; c++)
+        s += J[c * ASW_NDOF + i] * r[c];
       b[i] = -s;
       for (int j = 0; j < ASW_NDOF; j++) {
         aswNum t = 0;
-        for (int c = 0; c < 6; c++) t += J[c * ASW_NDOF + i] * J[c * ASW_NDOF + j];
+        for (int c = 0; c < 6; c++)
+          t += J[c * ASW_NDOF + i] * J[c * ASW_NDOF + j];
         A[i * ASW_NDOF + j] = t + (i == j ? mu : 0);
       }
     }
@@ -193,7 +199,8 @@ static void approach(const aswModel* m, const Target* tg, aswPose* p, int maxit,
     aswl_cholSolve(A, b, ASW_NDOF);
     aswNum n = norm(b, ASW_NDOF);
     if (n > COLD_STEP_MAX) {
-      for (int i = 0; i < ASW_NDOF; i++) b[i] *= COLD_STEP_MAX / n;
+      for (int i = 0; i < ASW_NDOF; i++)
+        b[i] *= COLD_STEP_MAX / n;
     }
     aswPose trial = *p;
     aswk_step(&trial, b);
@@ -227,14 +234,16 @@ static int restore(const aswModel* m, const Target* tg, aswPose* p, int maxit, l
     aswn_rangeStep(&ns, e.g, dx);
     aswNum n = norm(dx, ASW_NDOF);
     if (n > COLD_STEP_MAX) {
-      for (int i = 0; i < ASW_NDOF; i++) dx[i] *= COLD_STEP_MAX / n;
+      for (int i = 0; i < ASW_NDOF; i++)
+        dx[i] *= COLD_STEP_MAX / n;
     }
     aswNum s = 1;
     int ok = 0;
     for (int ls = 0; ls < 12; ls++) {
       aswPose trial = *p;
       aswNum step[ASW_NDOF];
-      for (int i = 0; i < ASW_NDOF; i++) step[i] = s * dx[i];
+      for (int i = 0; i < ASW_NDOF; i++)
+        step[i] = s * dx[i];
       aswk_step(&trial, step);
       Eval et;
       evaluate(m, tg, &trial, &et, 1);
@@ -259,24 +268,28 @@ static void nullSolve(const aswNullSpace* ns, const aswNum B[4], const aswNum py
                       const aswNum cz[2], aswNum x[ASW_NDOF]) {
   aswNum dt = B[0] * B[3] - B[1] * B[2];
   aswNum z0 = -(B[3] * cz[0] - B[1] * cz[1]) / dt, z1 = -(-B[2] * cz[0] + B[0] * cz[1]) / dt;
-  for (int i = 0; i < ASW_NDOF; i++) x[i] = py[i] + ASWN_Z(ns, i, 0) * z0 + ASWN_Z(ns, i, 1) * z1;
+  for (int i = 0; i < ASW_NDOF; i++)
+    x[i] = py[i] + ASWN_Z(ns, i, 0) * z0 + ASWN_Z(ns, i, 1) * z1;
 }
 
 // The curvature carried in P (layout of aswData.P: Zp, Bp, then K Zp) moved to the null space
 // of ns: T = Z^T Zp and B = T Bp T^T.
 static void carriedCurvature(const aswNullSpace* ns, const aswNum* P, aswNum T[4], aswNum B[4]) {
   const aswNum *Zp = P, *Bp = P + 2 * ASW_NDOF;
-  for (int q = 0; q < 4; q++) T[q] = 0;
+  for (int q = 0; q < 4; q++)
+    T[q] = 0;
   for (int i = 0; i < ASW_NDOF; i++) {
     for (int r = 0; r < 2; r++) {
-      for (int c = 0; c < 2; c++) T[r * 2 + c] += ASWN_Z(ns, i, r) * Zp[i * 2 + c];
+      for (int c = 0; c < 2; c++)
+        T[r * 2 + c] += ASWN_Z(ns, i, r) * Zp[i * 2 + c];
     }
   }
   for (int r = 0; r < 2; r++) {
     for (int c = 0; c < 2; c++) {
       aswNum sum = 0;
       for (int a = 0; a < 2; a++) {
-        for (int b = 0; b < 2; b++) sum += T[r * 2 + a] * Bp[a * 2 + b] * T[c * 2 + b];
+        for (int b = 0; b < 2; b++)
+          sum += T[r * 2 + a] * Bp[a * 2 + b] * T[c * 2 + b];
       }
       B[r * 2 + c] = sum;
     }
@@ -290,9 +303,11 @@ static void carriedCross(const aswNum* P, const aswNum T[4], const aswNum py[ASW
   const aswNum* KZp = P + 2 * ASW_NDOF + 4;
   aswNum w[2] = {0, 0};
   for (int i = 0; i < ASW_NDOF; i++) {
-    for (int a = 0; a < 2; a++) w[a] += KZp[a * ASW_NDOF + i] * py[i];
+    for (int a = 0; a < 2; a++)
+      w[a] += KZp[a * ASW_NDOF + i] * py[i];
   }
-  for (int r = 0; r < 2; r++) rgc[r] += T[r * 2] * w[0] + T[r * 2 + 1] * w[1];
+  for (int r = 0; r < 2; r++)
+    rgc[r] += T[r * 2] * w[0] + T[r * 2 + 1] * w[1];
 }
 
 // The Newton step the first SQP iteration takes from the carried curvature (and, when useKZ,
@@ -342,7 +357,8 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
     aswn_rangeStep(&ns, e.g, py);
     for (int j = 0; j < 2; j++) {
       aswNum s = 0;
-      for (int i = 0; i < ASW_NDOF; i++) s += ASWN_Z(&ns, i, j) * e.grad[i];
+      for (int i = 0; i < ASW_NDOF; i++)
+        s += ASWN_Z(&ns, i, j) * e.grad[i];
       rg[j] = s;
     }
     info->rg = norm(rg, 2);
@@ -373,10 +389,12 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
       haveGl = 1;
       for (int j = 0; j < 2; j++) {
         aswNum dz[ASW_NDOF], dg[2];
-        for (int i = 0; i < ASW_NDOF; i++) dz[i] = hfd * ASWN_Z(&ns, i, j);
+        for (int i = 0; i < ASW_NDOF; i++)
+          dz[i] = hfd * ASWN_Z(&ns, i, j);
         reducedGradChange(m, tg, p, dz, lam, gl, &ns, &ep, dg);
         (*evals)++;
-        for (int r = 0; r < 2; r++) B[r * 2 + j] = dg[r] / hfd;
+        for (int r = 0; r < 2; r++)
+          B[r * 2 + j] = dg[r] / hfd;
       }
       aswNum off = 0.5 * (B[1] + B[2]);
       B[1] = B[2] = off;
@@ -436,23 +454,27 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
       return;  // *nsout is of the pose before the step: not set
     }
     if (n > SQP_STEP_MAX) {
-      for (int i = 0; i < ASW_NDOF; i++) dx[i] *= SQP_STEP_MAX / n;
+      for (int i = 0; i < ASW_NDOF; i++)
+        dx[i] *= SQP_STEP_MAX / n;
     }
     // L1 merit line search.
     aswNum lmax = 0;
-    for (int i = 0; i < ASW_NGRIP; i++) lmax = aswv_max(fabs(lam[i]), lmax);
+    for (int i = 0; i < ASW_NGRIP; i++)
+      lmax = aswv_max(fabs(lam[i]), lmax);
     if (mu < 2 * lmax) mu = 2 * lmax + 1;
     aswNum c1 = norm1(e.g, ASW_NGRIP);
     aswNum phi0 = e.H + mu * c1;
     aswNum dphi = 0;
-    for (int i = 0; i < ASW_NDOF; i++) dphi += e.grad[i] * dx[i];
+    for (int i = 0; i < ASW_NDOF; i++)
+      dphi += e.grad[i] * dx[i];
     dphi -= mu * c1;
     aswNum s = 1;
     int accepted = 0;
     for (int ls = 0; ls < 30; ls++) {
       aswPose trial = *p;
       aswNum step[ASW_NDOF];
-      for (int i = 0; i < ASW_NDOF; i++) step[i] = s * dx[i];
+      for (int i = 0; i < ASW_NDOF; i++)
+        step[i] = s * dx[i];
       aswk_step(&trial, step);
       evaluate(m, tg, &trial, &ep, 1);
       (*evals)++;
@@ -474,7 +496,8 @@ static void sqp(const aswModel* m, const aswOption* opt, const Target* tg, aswPo
     aswNum rg[2];
     for (int j = 0; j < 2; j++) {
       aswNum sum = 0;
-      for (int i = 0; i < ASW_NDOF; i++) sum += ASWN_Z(&ns, i, j) * e.grad[i];
+      for (int i = 0; i < ASW_NDOF; i++)
+        sum += ASWN_Z(&ns, i, j) * e.grad[i];
       rg[j] = sum;
     }
     info->rg = norm(rg, 2);
@@ -517,9 +540,12 @@ static int coldStart(const aswModel* m, const aswOption* opt, const Target* tg, 
         for (int ip = 0; ip < 3; ip++) {
           if (tried++ >= opt->multistart) continue;
           aswPose p;
-          const aswNum q[ASW_NDOF] = {aswu_deg(flex[i1]), aswu_deg(-20),
-                                      aswu_deg(abd[i3]),  aswu_deg(elb[ie]),
-                                      aswu_deg(pron[ip]), 0,
+          const aswNum q[ASW_NDOF] = {aswu_deg(flex[i1]),
+                                      aswu_deg(-20),
+                                      aswu_deg(abd[i3]),
+                                      aswu_deg(elb[ie]),
+                                      aswu_deg(pron[ip]),
+                                      0,
                                       0};
           asw_poseFromAngles(&p, q, NULL, NULL);
           approach(m, tg, &p, 40, evals);
@@ -552,7 +578,8 @@ static int coldStart(const aswModel* m, const aswOption* opt, const Target* tg, 
 // this runs on every frame).
 static aswNum maxAbsDiff(const aswPose* a, const aswPose* b) {
   aswNum f2 = 0;
-  for (int i = 0; i < 9; i++) f2 += (a->Rh[i] - b->Rh[i]) * (a->Rh[i] - b->Rh[i]);
+  for (int i = 0; i < 9; i++)
+    f2 += (a->Rh[i] - b->Rh[i]) * (a->Rh[i] - b->Rh[i]);
   aswNum c = sqrt(f2) / (2 * M_SQRT2);
   aswNum mx = 2 * aswf_asin(c < 1 ? c : 1);
   mx = aswv_max(fabs(a->elbow - b->elbow), mx);
@@ -594,9 +621,9 @@ static void predictPose(const aswData* d, aswNum theta, aswPose* p) {
   // third one makes it worse: the fit then amplifies the older postures' rounding). On the
   // default turn the prediction is then within the solver's tolerances on most frames
   // (docs/model.md §7).
-  aswNum u = theta - d->prev_theta, us[3] = {d->prev2_theta - d->prev_theta,
-                                             d->prev3_theta - d->prev_theta,
-                                             d->prev4_theta - d->prev_theta};
+  aswNum u = theta - d->prev_theta,
+         us[3] = {d->prev2_theta - d->prev_theta, d->prev3_theta - d->prev_theta,
+                  d->prev4_theta - d->prev_theta};
   aswNum ratio = us[0] != 0 ? -u / us[0] : 0;
   if (d->haveXd && d->warm >= 1 && (d->warm == 1 || (ratio > -2 && ratio < 2))) {
     const aswPose* older[3] = {&d->prev2, &d->prev3, &d->prev4};
@@ -608,13 +635,16 @@ static void predictPose(const aswData* d, aswNum theta, aswPose* p) {
     for (int k = 0; k < order; k++) {
       aswk_diff(dv[k], older[k], &d->prev);
       const aswNum s = us[k], s3 = s * s * s;
-      for (int i = 0; i < ASW_NDOF; i++) dv[k][i] -= d->xd[i] * s + 0.5 * d->xdd[i] * s * s;
-      for (int q = 0; q < order; q++) A[k][q] = s3 * pow(s, q);
+      for (int i = 0; i < ASW_NDOF; i++)
+        dv[k][i] -= d->xd[i] * s + 0.5 * d->xdd[i] * s * s;
+      for (int q = 0; q < order; q++)
+        A[k][q] = s3 * pow(s, q);
     }
     // Coefficients of u^3 .. u^(2 + order): A c = residuals, per component (Gaussian
     // elimination with partial pivoting, order <= 3).
     int ok = 1;
-    for (int k = 0; k < order; k++) memcpy(y[k], dv[k], sizeof(y[k]));
+    for (int k = 0; k < order; k++)
+      memcpy(y[k], dv[k], sizeof(y[k]));
     for (int k = 0; k < order && ok; k++) {
       int piv = k;
       for (int r = k + 1; r < order; r++) {
@@ -636,21 +666,25 @@ static void predictPose(const aswData* d, aswNum theta, aswPose* p) {
       }
       for (int r = k + 1; r < order; r++) {
         const aswNum fk = A[r][k] / A[k][k];
-        for (int q = k; q < order; q++) A[r][q] -= fk * A[k][q];
-        for (int i = 0; i < ASW_NDOF; i++) y[r][i] -= fk * y[k][i];
+        for (int q = k; q < order; q++)
+          A[r][q] -= fk * A[k][q];
+        for (int i = 0; i < ASW_NDOF; i++)
+          y[r][i] -= fk * y[k][i];
       }
     }
     for (int k = order - 1; ok && k >= 0; k--) {
       for (int i = 0; i < ASW_NDOF; i++) {
         aswNum sum = y[k][i];
-        for (int q = k + 1; q < order; q++) sum -= A[k][q] * y[q][i];
+        for (int q = k + 1; q < order; q++)
+          sum -= A[k][q] * y[q][i];
         y[k][i] = sum / A[k][k];
       }
     }
     if (!ok) order = 0;
     for (int i = 0; i < ASW_NDOF; i++) {
       aswNum v = d->xd[i] * u + 0.5 * d->xdd[i] * u * u, uq = u * u * u;
-      for (int q = 0; q < order; q++, uq *= u) v += y[q][i] * uq;
+      for (int q = 0; q < order; q++, uq *= u)
+        v += y[q][i] * uq;
       dx[i] = v;
     }
     aswk_step(p, dx);
@@ -664,15 +698,18 @@ static void predictPose(const aswData* d, aswNum theta, aswPose* p) {
     for (int k = 0; k < order; k++) {
       aswk_diff(dv[k], older[k], &d->prev);
       aswNum pw = 1;
-      for (int q = 0; q < order; q++) V[k][q] = (pw *= us[k]);
+      for (int q = 0; q < order; q++)
+        V[k][q] = (pw *= us[k]);
     }
     // Solve V coef = dv per component (Gaussian elimination, order <= 3), evaluate at u.
     aswNum w[3] = {0, 0, 0}, pu = 1;
-    for (int q = 0; q < order; q++) w[q] = (pu *= u);
+    for (int q = 0; q < order; q++)
+      w[q] = (pu *= u);
     // Weights: x(u) = w^T V^-1 dv = (V^-T w)^T dv; solve V^T y = w.
     aswNum A[3][4];
     for (int r = 0; r < order; r++) {
-      for (int q = 0; q < order; q++) A[r][q] = V[q][r];
+      for (int q = 0; q < order; q++)
+        A[r][q] = V[q][r];
       A[r][order] = w[r];
     }
     int ok = 1;
@@ -689,19 +726,22 @@ static void predictPose(const aswData* d, aswNum theta, aswPose* p) {
       }
       for (int r = k + 1; ok && r < order; r++) {
         aswNum fk = A[r][k] / A[k][k];
-        for (int q = k; q <= order; q++) A[r][q] -= fk * A[k][q];
+        for (int q = k; q <= order; q++)
+          A[r][q] -= fk * A[k][q];
       }
     }
     aswNum y[3] = {0, 0, 0};
     for (int k = order - 1; ok && k >= 0; k--) {
       aswNum sum = A[k][order];
-      for (int q = k + 1; q < order; q++) sum -= A[k][q] * y[q];
+      for (int q = k + 1; q < order; q++)
+        sum -= A[k][q] * y[q];
       y[k] = sum / A[k][k];
     }
     if (ok) {
       for (int i = 0; i < ASW_NDOF; i++) {
         dx[i] = 0;
-        for (int k = 0; k < order; k++) dx[i] += y[k] * dv[k][i];
+        for (int k = 0; k < order; k++)
+          dx[i] += y[k] * dv[k][i];
       }
       aswk_step(p, dx);
     }
@@ -742,8 +782,8 @@ static aswStatus solvePosture(const aswModel* m, aswData* d, const aswOption* op
   int solved = 0;
   if (d->warm) {
     predictPose(d, theta, &p);
-    sqp(m, opt, &tg, &p, &info, &d->evals, d->P, &d->haveP, d->haveKZ, &fin, nsout, haveNs,
-        polish, &havePolish);
+    sqp(m, opt, &tg, &p, &info, &d->evals, d->P, &d->haveP, d->haveKZ, &fin, nsout, haveNs, polish,
+        &havePolish);
     d->haveKZ = 0;  // used once: asw_solveFrame renews it for the new solution
     f->iterations = info.iterations;
     solved = info.converged;
@@ -807,8 +847,8 @@ static const aswOption* optionsOrDefault(const aswOption* opt, aswOption* buf) {
   return buf;
 }
 
-aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt,
-                           const aswCockpit* c, aswNum theta, aswFrame* f) {
+aswStatus asw_solvePosture(const aswModel* m, aswData* d, const aswOption* opt, const aswCockpit* c,
+                           aswNum theta, aswFrame* f) {
   if (!m || !d || !c || !f) return ASW_ERR_INVALID;
   aswOption defopt;
   Eval fin;
@@ -846,7 +886,8 @@ static void gripTheta(const Eval* e, const aswCockpit* c, const Target* tg, aswN
   asw_gripRate(c, theta, dt);
   memcpy(dt->hand_axis, tg->hand_axis, sizeof(dt->hand_axis));  // the hand's own axis: fixed
   aswk_grip(&e->k, dt, gth, Gth);
-  for (int i = 0; i < 3; i++) gth[i] = -dt->point[i];
+  for (int i = 0; i < 3; i++)
+    gth[i] = -dt->point[i];
   memset(Gth, 0, sizeof(aswNum) * 3 * ASW_NDOF);
 }
 
@@ -876,14 +917,16 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   // directions, exact up to rounding).
   aswNum KZ[2][ASW_NDOF], B[4], zc[2][ASW_NDOF];
   for (int j = 0; j < 2; j++) {
-    for (int i = 0; i < ASW_NDOF; i++) zc[j][i] = ASWN_Z(&ns, i, j);
+    for (int i = 0; i < ASW_NDOF; i++)
+      zc[j][i] = ASWN_Z(&ns, i, j);
   }
   aswk_lagrangianRate(m, &e0->k, tg, lam, e0->alpha, (const aswNum(*)[3])e0->w,
                       (const aswNum(*)[ASW_NDOF])zc, 2, KZ);
   for (int r = 0; r < 2; r++) {
     for (int j = 0; j < 2; j++) {
       aswNum s = 0;
-      for (int i = 0; i < ASW_NDOF; i++) s += ASWN_Z(&ns, i, r) * KZ[j][i];
+      for (int i = 0; i < ASW_NDOF; i++)
+        s += ASWN_Z(&ns, i, r) * KZ[j][i];
       B[r * 2 + j] = s;
     }
   }
@@ -905,7 +948,8 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
     aswNum s = 0;
     for (int i = 0; i < ASW_NDOF; i++) {
       aswNum gl = 0;
-      for (int k = 0; k < ASW_NGRIP; k++) gl += Gth[k * ASW_NDOF + i] * lam[k];
+      for (int k = 0; k < ASW_NGRIP; k++)
+        gl += Gth[k * ASW_NDOF + i] * lam[k];
       s += KZ[r][i] * py[i] + ASWN_Z(&ns, i, r) * gl;
     }
     cz[r] = s;
@@ -916,7 +960,8 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   // about deriv_step): central differences give K x' + G_th^T lam (hence lam'), and the second
   // derivatives (error ~h^2 from truncation, ~1e-15 / h^2 from rounding).
   aswNum xn = 0;
-  for (int i = 0; i < ASW_NDOF; i++) xn = aswv_max(fabs(xd[i]), xn);
+  for (int i = 0; i < ASW_NDOF; i++)
+    xn = aswv_max(fabs(xd[i]), xn);
   const aswNum h = opt->deriv_step / aswv_max(xn, 1);
   Eval es[2];
   aswNum Fs[2][ASW_NDOF];
@@ -924,7 +969,8 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
     const aswNum s = q == 0 ? h : -h;
     aswPose ps = *p;
     aswNum dx[ASW_NDOF];
-    for (int i = 0; i < ASW_NDOF; i++) dx[i] = s * xd[i];
+    for (int i = 0; i < ASW_NDOF; i++)
+      dx[i] = s * xd[i];
     aswk_step(&ps, dx);
     Target ts;
     asw_gripTurn(c, tg, &dtg, s, &ts);
@@ -934,7 +980,8 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
   }
   aswNum D1[ASW_NDOF], lamd[ASW_NGRIP], Psi2[ASW_NDOF], g2[ASW_NGRIP];
   const aswNum i2h = 0.5 / h, ih2 = 1 / (h * h);  // one division each, not one an entry
-  for (int i = 0; i < ASW_NDOF; i++) D1[i] = (Fs[0][i] - Fs[1][i]) * i2h;
+  for (int i = 0; i < ASW_NDOF; i++)
+    D1[i] = (Fs[0][i] - Fs[1][i]) * i2h;
   // G_B^T lam' = -(K x' + G_th^T lam)_B: aswn_multipliers solves G_B^T l = -v_B.
   aswn_multipliers(&ns, D1, lamd);
   for (int i = 0; i < ASW_NDOF; i++) {
@@ -944,12 +991,14 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
     }
     Psi2[i] = (Fs[0][i] + Fs[1][i] - 2 * F0[i]) * ih2 + 2 * i2h * gd;
   }
-  for (int k = 0; k < ASW_NGRIP; k++) g2[k] = (es[0].g[k] + es[1].g[k] - 2 * e0->g[k]) * ih2;
+  for (int k = 0; k < ASW_NGRIP; k++)
+    g2[k] = (es[0].g[k] + es[1].g[k] - 2 * e0->g[k]) * ih2;
   aswNum p2[ASW_NDOF], xdd[ASW_NDOF];
   aswn_rangeStep(&ns, g2, p2);
   for (int r = 0; r < 2; r++) {
     aswNum s = 0;
-    for (int i = 0; i < ASW_NDOF; i++) s += KZ[r][i] * p2[i] + ASWN_Z(&ns, i, r) * Psi2[i];
+    for (int i = 0; i < ASW_NDOF; i++)
+      s += KZ[r][i] * p2[i] + ASWN_Z(&ns, i, r) * Psi2[i];
     cz[r] = s;
   }
   nullSolve(&ns, B, p2, cz, xdd);
@@ -978,16 +1027,16 @@ static int pathDerivatives(const aswModel* m, const aswOption* opt, const aswCoc
       aswv_logRot(w[q], Rrel);
     }
     for (int i = 0; i < 3; i++) {
-      A[k][i] = Ja[k][i] + (es[0].k.b.pos[k][i] + es[1].k.b.pos[k][i] - 2 * e0->k.b.pos[k][i]) * ih2;
+      A[k][i] =
+          Ja[k][i] + (es[0].k.b.pos[k][i] + es[1].k.b.pos[k][i] - 2 * e0->k.b.pos[k][i]) * ih2;
       dW[k][i] = Jdw[k][i] + (w[0][i] + w[1][i]) * ih2;
     }
   }
   return 1;
 }
 
-aswStatus asw_solveFrame(const aswModel* m, aswData* d, const aswOption* opt,
-                         const aswCockpit* c, aswNum theta, aswNum dtheta, aswNum ddtheta,
-                         aswFrame* f) {
+aswStatus asw_solveFrame(const aswModel* m, aswData* d, const aswOption* opt, const aswCockpit* c,
+                         aswNum theta, aswNum dtheta, aswNum ddtheta, aswFrame* f) {
   if (!m || !d || !c || !f) return ASW_ERR_INVALID;
   aswOption defopt;
   opt = optionsOrDefault(opt, &defopt);
@@ -1006,8 +1055,8 @@ aswStatus asw_solveFrame(const aswModel* m, aswData* d, const aswOption* opt,
   // solution path, then the chain rule with dtheta and ddtheta.
   aswNum V[ASW_NBODY][3], W[ASW_NBODY][3], A[ASW_NBODY][3], dW[ASW_NBODY][3];
   aswNum Pex[ASW_NDOF * ASW_NDOF];
-  if (!pathDerivatives(m, opt, c, theta, &f->pose, &fin, &tg, haveNs ? &ns : NULL, V, W, A, dW,
-                       Pex, &d->pc, d->xd, d->xdd, &d->evals)) {
+  if (!pathDerivatives(m, opt, c, theta, &f->pose, &fin, &tg, haveNs ? &ns : NULL, V, W, A, dW, Pex,
+                       &d->pc, d->xd, d->xdd, &d->evals)) {
     d->pc.valid = 0;
     f->status = ASW_FRAME_NO_CONVERGENCE;
     return ASW_OK;
@@ -1049,12 +1098,14 @@ aswStatus asw_checkStationarity(const aswModel* m, const aswCockpit* c, aswNum t
   asw_ergonomic(m, alpha, dH);
   for (int j = 0; j < ASW_NQ; j++) {
     aswNum s = 0;
-    for (int i = 0; i < ASW_NANGLE; i++) s += dH[i] * dalpha[i * ASW_NQ + j];
+    for (int i = 0; i < ASW_NANGLE; i++)
+      s += dH[i] * dalpha[i * ASW_NQ + j];
     negg[j] = -s;
   }
   // Phi_q^T (24 x 22) lambda = -dH/dq in least squares; the residual is Eq. 4's.
   for (int i = 0; i < ASW_NEQ; i++) {
-    for (int j = 0; j < ASW_NQ; j++) PT[j * ASW_NEQ + i] = phiq[i * ASW_NQ + j];
+    for (int j = 0; j < ASW_NQ; j++)
+      PT[j * ASW_NEQ + i] = phiq[i * ASW_NQ + j];
   }
   aswNum res = aswl_lstsq(lam, PT, negg, ASW_NQ, ASW_NEQ, Q, R, t);
   if (stationarity) *stationarity = res;

@@ -5,10 +5,11 @@
 // The mathematics, with the labels (S1)... cited below, is in docs/solvers.md. Every scratch
 // array has a fixed maximum size and lives on the stack; nothing here allocates, prints or
 // keeps state between calls.
+#include "qp.h"
+
 #include <math.h>
 #include <string.h>
 
-#include "qp.h"
 #include "qp_util.h"
 
 
@@ -52,10 +53,10 @@ void aswq_qpDefaultOption(aswQpOption* opt) {
 // point z = W^T y and residual r = W a - b, test y for an infeasibility certificate (S5), then
 // the direction d of H = sum wt_i w_i w_i^T (S4), s = W^T d and rho = g . d (g = -r), and test
 // d. Returns 1 when a certificate (in ray) proves the problem infeasible.
-static inline int newtonStep(aswNum* d, aswNum* s, aswNum* g, aswNum* H, aswNum* ray,
-                             aswNum* rho, const aswNum* y, const aswNum* z, const aswNum* r,
-                             const aswNum* wt, const aswNum* W, const aswNum* b, aswNum c, int n,
-                             int k, const aswQpOption* opt) {
+static inline int newtonStep(aswNum* d, aswNum* s, aswNum* g, aswNum* H, aswNum* ray, aswNum* rho,
+                             const aswNum* y, const aswNum* z, const aswNum* r, const aswNum* wt,
+                             const aswNum* W, const aswNum* b, aswNum c, int n, int k,
+                             const aswQpOption* opt) {
   if (!opt->known_feasible && certifies(ray, y, z, W, b, c, n, k, opt->infeas_tol)) return 1;
   for (int j = 0; j < k; j++)
     g[j] = -r[j];
@@ -69,8 +70,8 @@ static inline int newtonStep(aswNum* d, aswNum* s, aswNum* g, aswNum* H, aswNum*
 
 // The end of a dual Newton solve: the primal point and the multipliers out, the info filled.
 static inline void finishSolve(aswNum* a, aswNum* nu, aswQpInfo* info, aswSolveStatus status,
-                               int it, aswNum res, aswNum scale, const aswNum* aa,
-                               const aswNum* y, const aswNum* ray, aswNum c, int n, int k) {
+                               int it, aswNum res, aswNum scale, const aswNum* aa, const aswNum* y,
+                               const aswNum* ray, aswNum c, int n, int k) {
   memcpy(a, aa, sizeof(aswNum) * (size_t)n);
   memcpy(nu, y, sizeof(aswNum) * (size_t)k);
   fillInfo(info, status, it, res, scale, aa, c, n, ray, k);
@@ -169,9 +170,11 @@ static int qpPolish(aswNum* ap, aswNum* yp, aswNum* res, const aswNum* a, const 
     for (int q = 0; q <= p; q++) {
       aswNum sum = 0;
       if (wide) {
-        for (int f = 0; f < nf; f++) sum += W[p * n + F[f]] * W[q * n + F[f]];
+        for (int f = 0; f < nf; f++)
+          sum += W[p * n + F[f]] * W[q * n + F[f]];
       } else {
-        for (int j = 0; j < k; j++) sum += W[j * n + F[p]] * W[j * n + F[q]];
+        for (int j = 0; j < k; j++)
+          sum += W[j * n + F[p]] * W[j * n + F[q]];
       }
       G[p * m + q] = G[q * m + p] = sum;
     }
@@ -182,31 +185,37 @@ static int qpPolish(aswNum* ap, aswNum* yp, aswNum* res, const aswNum* a, const 
     if (wide) {
       memcpy(v, r, sizeof(aswNum) * (size_t)k);
       cholSolveInPlace(L, v, k);
-      for (int j = 0; j < k; j++) yp[j] -= v[j];
+      for (int j = 0; j < k; j++)
+        yp[j] -= v[j];
       for (int f = 0; f < nf; f++) {
         aswNum sum = 0;
-        for (int j = 0; j < k; j++) sum += W[j * n + F[f]] * v[j];
+        for (int j = 0; j < k; j++)
+          sum += W[j * n + F[f]] * v[j];
         ap[F[f]] -= sum;
       }
     } else {
       for (int f = 0; f < nf; f++) {
         aswNum sum = 0;
-        for (int j = 0; j < k; j++) sum += W[j * n + F[f]] * r[j];
+        for (int j = 0; j < k; j++)
+          sum += W[j * n + F[f]] * r[j];
         v[f] = sum;
       }
       cholSolveInPlace(L, v, nf);
-      for (int f = 0; f < nf; f++) ap[F[f]] -= v[f];
+      for (int f = 0; f < nf; f++)
+        ap[F[f]] -= v[f];
     }
   }
   if (!wide) {  // the multipliers of the new a_F
     for (int f = 0; f < nf; f++) {
       aswNum sum = 0;
-      for (int j = 0; j < k; j++) sum += W[j * n + F[f]] * yp[j];
+      for (int j = 0; j < k; j++)
+        sum += W[j * n + F[f]] * yp[j];
       v[f] = ap[F[f]] - sum;
     }
     cholSolveInPlace(L, v, nf);
     for (int j = 0; j < k; j++) {
-      for (int f = 0; f < nf; f++) yp[j] += W[j * n + F[f]] * v[f];
+      for (int f = 0; f < nf; f++)
+        yp[j] += W[j * n + F[f]] * v[f];
     }
   }
   const aswNum eb = QP_POLISH_BOUND * c, es = QP_POLISH_SIGN * c;
@@ -220,7 +229,8 @@ static int qpPolish(aswNum* ap, aswNum* yp, aswNum* res, const aswNum* a, const 
   for (int i = 0; i < n; i++) {
     if (act[i] != 0) continue;
     aswNum zi = 0;
-    for (int j = 0; j < k; j++) zi += W[j * n + i] * yp[j];
+    for (int j = 0; j < k; j++)
+      zi += W[j * n + i] * yp[j];
     if (a[i] > 0 ? !(zi >= c - es) : !(zi <= es)) return 0;
   }
   return 1;
@@ -474,4 +484,3 @@ aswStatus aswq_qpSolvePow(aswNum* a, aswNum* nu, aswQpInfo* info, const aswNum* 
   finishSolve(a, nu, info, status, it, res, scale, aa, y, has_ray ? ray : NULL, c, n, k);
   return ASW_OK;
 }
-

@@ -93,7 +93,7 @@ static inline void mulWT(aswNum* z, const aswNum* W, const aswNum* y, int n, int
 
 // r = W a - b (r has k entries).
 static inline void residualWab(aswNum* r, const aswNum* W, const aswNum* a, const aswNum* b, int n,
-                        int k) {
+                               int k) {
   for (int j = 0; j < k; j++)
     r[j] = dot(W + j * n, a, n) - b[j];
 }
@@ -141,7 +141,7 @@ static inline void cholSolveInPlace(const aswNum* L, aswNum* x, int k) {
 // zonotope {W a : 0 <= a <= c} when b.y - c sum max(0, s_i) exceeds the rounding margin
 // infeas_tol * (|b|.|y| + c sum_i |W_i|.|y|). Writes y / |y|_inf to ray when it does.
 static inline int certifies(aswNum* ray, const aswNum* y, const aswNum* s, const aswNum* W,
-                     const aswNum* b, aswNum c, int n, int k, aswNum infeas_tol) {
+                            const aswNum* b, aswNum c, int n, int k, aswNum infeas_tol) {
   aswNum gap = dot(b, y, k), mag = 0;
   for (int i = 0; i < n; i++)
     gap -= c * maxd(0.0, s[i]);
@@ -164,7 +164,7 @@ static inline int certifies(aswNum* ray, const aswNum* y, const aswNum* s, const
 // Checks shared by the entry points. Returns ASW_OK or the API error.
 // opt->input_finite (opt nullable) vouches for the finiteness of W and b.
 static inline aswStatus checkProblem(const aswNum* W, const aswNum* b, aswNum c, int n, int k,
-                              const aswQpOption* opt) {
+                                     const aswQpOption* opt) {
   if (!W || !b) return ASW_ERR_INVALID;
   if (n < 1 || n > QP_MAXN || k < 1 || k > QP_MAXK) return ASW_ERR_RANGE;
   if (!(c > 0) || !isfinite(c)) return ASW_ERR_RANGE;
@@ -173,8 +173,9 @@ static inline aswStatus checkProblem(const aswNum* W, const aswNum* b, aswNum c,
   return ASW_OK;
 }
 
-static inline void fillInfo(aswQpInfo* info, aswSolveStatus status, int iters, aswNum res, aswNum scale,
-                     const aswNum* a, aswNum c, int n, const aswNum* ray, int k) {
+static inline void fillInfo(aswQpInfo* info, aswSolveStatus status, int iters, aswNum res,
+                            aswNum scale, const aswNum* a, aswNum c, int n, const aswNum* ray,
+                            int k) {
   if (!info) return;
   memset(info, 0, sizeof(*info));
   info->status = status;

@@ -13,16 +13,17 @@
 // The six wrenches of the proximal body on the distal one (O, B, A, C, D, knob; the moment
 // about the joint point), global and in the proximal segment's frame (the trunk's for O, the
 // knob's for the knob: tangent, t2, axis), into f.
-static void storeReactions(aswFrame* f, const aswKin* k, const aswGrip* g,
-                           const aswNum (*Fv)[3], const aswNum (*Mv)[3]) {
+static void storeReactions(aswFrame* f, const aswKin* k, const aswGrip* g, const aswNum (*Fv)[3],
+                           const aswNum (*Mv)[3]) {
   aswNum knobFrame[9];
   for (int i = 0; i < 3; i++) {
     knobFrame[3 * i] = g->tangent[i];
     knobFrame[3 * i + 1] = g->t2[i];
     knobFrame[3 * i + 2] = g->axis[i];
   }
-  const aswNum* prox[ASW_NJOINT] = {NULL, k->b.R[ASW_HUMERUS], k->b.R[ASW_HUMERUS],
-                                    k->b.R[ASW_ULNA], k->b.R[ASW_RADIUS], knobFrame};
+  const aswNum* prox[ASW_NJOINT] = {
+      NULL,     k->b.R[ASW_HUMERUS], k->b.R[ASW_HUMERUS], k->b.R[ASW_ULNA], k->b.R[ASW_RADIUS],
+      knobFrame};
   for (int j = 0; j < ASW_NJOINT; j++) {
     aswv_copy3(f->rforce[j], Fv[j]);
     aswv_copy3(f->rmoment[j], Mv[j]);
@@ -39,8 +40,8 @@ static void storeReactions(aswFrame* f, const aswKin* k, const aswGrip* g,
 // Reactions: lambda of Eq. 12 by least squares, then the wrench of each joint on its distal
 // body, moved to the joint point. Returns the relative residual of Eq. 12.
 aswNum aswd_reactionsLstsq(const aswModel* m, const aswGrip* g, const aswKin* k,
-                           aswNum F[ASW_NBODY][3], aswNum M[ASW_NBODY][3],
-                           const aswMusPath* paths, aswFrame* f) {
+                           aswNum F[ASW_NBODY][3], aswNum M[ASW_NBODY][3], const aswMusPath* paths,
+                           aswFrame* f) {
   aswNum phi[ASW_NEQ], phiq[ASW_NEQ * ASW_NQ], rhs[ASW_NQ];
   asw_constraints(m, &k->b, g, phi, phiq);
   // rhs = W a + F_pas + F_ext - M qdd (Eq. 12), body coordinates: force, moment about CoM.
@@ -70,7 +71,8 @@ aswNum aswd_reactionsLstsq(const aswModel* m, const aswGrip* g, const aswKin* k,
   }
   aswNum PT[ASW_NQ * ASW_NEQ], Q[ASW_NQ * ASW_NQ], R[ASW_NEQ * ASW_NEQ], t[ASW_NQ], lam[ASW_NEQ];
   for (int r = 0; r < ASW_NEQ; r++) {
-    for (int j = 0; j < ASW_NQ; j++) PT[j * ASW_NEQ + r] = phiq[r * ASW_NQ + j];
+    for (int j = 0; j < ASW_NQ; j++)
+      PT[j * ASW_NEQ + r] = phiq[r * ASW_NQ + j];
   }
   aswNum res = aswl_lstsq(lam, PT, rhs, ASW_NQ, ASW_NEQ, Q, R, t);
 
@@ -117,17 +119,20 @@ aswNum aswd_reactionsFast(const aswModel* m, const aswLoadProblem* P, const aswN
   // All seven coordinates per muscle (the arms are 0 outside [j0, j0 + nj)): a fixed-length
   // loop keeps the seven sums in registers.
   aswNum res[ASW_NDOF], mu[ASW_NGRIP];
-  for (int j = 0; j < ASW_NDOF; j++) res[j] = -P->rhs[j];
+  for (int j = 0; j < ASW_NDOF; j++)
+    res[j] = -P->rhs[j];
   for (int i = 0; i < n; i++) {
     const aswNum fa = P->Fact[i] * a[i];
-    for (int j = 0; j < ASW_NDOF; j++) res[j] += P->arm[i][j] * fa;
+    for (int j = 0; j < ASW_NDOF; j++)
+      res[j] += P->arm[i][j] * fa;
   }
   aswn_multipliers(&P->ns, res, mu);
   aswNum fk[3] = {mu[0], mu[1], mu[2]}, mk[3], u[3], ut[3], ut2[3];
   aswv_mulMatVec3(u, k->b.R[ASW_HAND], P->g.hand_axis);
   aswv_cross3(ut, u, P->g.tangent);
   aswv_cross3(ut2, u, P->g.t2);
-  for (int c = 0; c < 3; c++) mk[c] = mu[3] * ut[c] + mu[4] * ut2[c];
+  for (int c = 0; c < 3; c++)
+    mk[c] = mu[3] * ut[c] + mu[4] * ut2[c];
 
   // Muscle forces and their moments about a point, per body.
   aswNum fm[ASW_NBODY][3] = {{0}}, pm[ASW_NBODY][3] = {{0}};  // sum f, sum p x f (about O)
@@ -158,9 +163,11 @@ aswNum aswd_reactionsFast(const aswModel* m, const aswLoadProblem* P, const aswN
   aswNum tmp[3], resid2 = 0;
   // Hand: F_D + f_knob + f_mus = F; M_D(about O) + P x f_knob + m_knob + pm = RM.
   aswNum FD[3], MDo[3];
-  for (int c = 0; c < 3; c++) FD[c] = RF[ASW_HAND][c] - fk[c] - fm[ASW_HAND][c];
+  for (int c = 0; c < 3; c++)
+    FD[c] = RF[ASW_HAND][c] - fk[c] - fm[ASW_HAND][c];
   aswv_cross3(tmp, k->pP, fk);
-  for (int c = 0; c < 3; c++) MDo[c] = RM[ASW_HAND][c] - tmp[c] - mk[c] - pm[ASW_HAND][c];
+  for (int c = 0; c < 3; c++)
+    MDo[c] = RM[ASW_HAND][c] - tmp[c] - mk[c] - pm[ASW_HAND][c];
   // about D: M_D = MDo - D x F_D; only the component along y_r x z_p can be transmitted.
   aswNum MD[3], w[3], yr[3], zp[3];
   aswv_cross3(tmp, k->pD, FD);
@@ -187,7 +194,8 @@ aswNum aswd_reactionsFast(const aswModel* m, const aswLoadProblem* P, const aswN
   aswv_cross3(tmp, k->pA, fm[ASW_RADIUS]);
   aswv_sub3(mA, pm[ASW_RADIUS], tmp);
   aswv_cross3(tmp, k->pA, RF[ASW_RADIUS]);
-  for (int c = 0; c < 3; c++) RA[c] = RM[ASW_RADIUS][c] - tmp[c] - mA[c] + MD[c];
+  for (int c = 0; c < 3; c++)
+    RA[c] = RM[ASW_RADIUS][c] - tmp[c] - mA[c] + MD[c];
   aswv_cross3(tmp, da, FD);
   aswv_add3(RA, RA, tmp);
   aswNum e1[3], e2[3];
@@ -205,19 +213,23 @@ aswNum aswd_reactionsFast(const aswModel* m, const aswLoadProblem* P, const aswN
   }
   // Ulna: F_B - F_C + f_mus = F; M_B about B, only perpendicular to the humerus y axis.
   aswNum FB[3], MB[3], yh[3];
-  for (int c = 0; c < 3; c++) FB[c] = RF[ASW_ULNA][c] + FC[c] - fm[ASW_ULNA][c];
+  for (int c = 0; c < 3; c++)
+    FB[c] = RF[ASW_ULNA][c] + FC[c] - fm[ASW_ULNA][c];
   // about O: M_B,O + C x (-F_C) + pm = RM  ->  M_B,O = RM + C x F_C - pm; about B: - B x F_B
   aswv_cross3(tmp, k->pC, FC);
-  for (int c = 0; c < 3; c++) MB[c] = RM[ASW_ULNA][c] + tmp[c] - pm[ASW_ULNA][c];
+  for (int c = 0; c < 3; c++)
+    MB[c] = RM[ASW_ULNA][c] + tmp[c] - pm[ASW_ULNA][c];
   aswv_cross3(tmp, k->pB, FB);
   aswv_sub3(MB, MB, tmp);
   aswv_col3(yh, k->b.R[ASW_HUMERUS], 1);
   aswNum my = aswv_dot3(MB, yh);
   resid2 += my * my;
-  for (int c = 0; c < 3; c++) MB[c] -= my * yh[c];
+  for (int c = 0; c < 3; c++)
+    MB[c] -= my * yh[c];
   // Humerus: F_O - F_B - F_A + f_mus = F; moments about O must balance (3 residuals).
   aswNum FO[3], MOr[3];
-  for (int c = 0; c < 3; c++) FO[c] = RF[ASW_HUMERUS][c] + FB[c] + FA[c] - fm[ASW_HUMERUS][c];
+  for (int c = 0; c < 3; c++)
+    FO[c] = RF[ASW_HUMERUS][c] + FB[c] + FA[c] - fm[ASW_HUMERUS][c];
   // sum about O: B x (-F_B) - M_B + A x (-F_A) + pm = RM
   aswNum bx[3], ax[3];
   aswv_cross3(bx, k->pB, FB);
@@ -233,9 +245,9 @@ aswNum aswd_reactionsFast(const aswModel* m, const aswLoadProblem* P, const aswN
   const aswNum* msrc[ASW_NJOINT] = {NULL, MB, NULL, NULL, MD, mk};
   for (int j = 0; j < ASW_NJOINT; j++) {
     aswv_copy3(Fv[j], fsrc[j]);
-    for (int c = 0; c < 3; c++) Mv[j][c] = msrc[j] ? msrc[j][c] : 0;
+    for (int c = 0; c < 3; c++)
+      Mv[j][c] = msrc[j] ? msrc[j][c] : 0;
   }
   storeReactions(f, k, &P->g, (const aswNum(*)[3])Fv, (const aswNum(*)[3])Mv);
   return sqrt(resid2) / aswv_max(scale, 1e-300);
 }
-

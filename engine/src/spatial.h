@@ -79,7 +79,8 @@ static inline aswNum aswv_normalize3(aswNum a[3]) {
 static inline void aswv_mulStrided3(aswNum r[3], const aswNum R[9], const aswNum a[3], int rs,
                                     int cs) {
   aswNum t[3];
-  for (int i = 0; i < 3; i++) t[i] = R[i * rs] * a[0] + R[i * rs + cs] * a[1] + R[i * rs + 2 * cs] * a[2];
+  for (int i = 0; i < 3; i++)
+    t[i] = R[i * rs] * a[0] + R[i * rs + cs] * a[1] + R[i * rs + 2 * cs] * a[2];
   r[0] = t[0];
   r[1] = t[1];
   r[2] = t[2];

@@ -54,7 +54,7 @@ int asw_actionAngle(int action, int* sense) {
 }
 
 static const char* const kAnatNames[ASW_NANAT] = {
-    "elbow_flexion", "pronation", "wrist_flexion", "ulnar_deviation",
+    "elbow_flexion",    "pronation",          "wrist_flexion",    "ulnar_deviation",
     "shoulder_flexion", "shoulder_abduction", "external_rotation"};
 
 const char* asw_anatomicalName(int angle) {
@@ -67,9 +67,9 @@ const char* asw_anatomicalName(int angle) {
 void asw_poseFromAnatomical(aswPose* p, aswNum (*dxdu)[ASW_NDOF], const aswNum u[ASW_NANAT]) {
   // a1 = flexion, a2 = internal rotation = -external rotation, a3 = -abduction; the model's
   // elbow, pronation and wrist flexion count the other way too (docs/model.md §5).
-  const aswNum q[ASW_NDOF] = {u[ASW_ANAT_SHOULDER_FLEXION], -u[ASW_ANAT_EXTERNAL_ROTATION],
+  const aswNum q[ASW_NDOF] = {u[ASW_ANAT_SHOULDER_FLEXION],    -u[ASW_ANAT_EXTERNAL_ROTATION],
                               -u[ASW_ANAT_SHOULDER_ABDUCTION], -u[ASW_ANAT_ELBOW_FLEXION],
-                              -u[ASW_ANAT_PRONATION], -u[ASW_ANAT_WRIST_FLEXION],
+                              -u[ASW_ANAT_PRONATION],          -u[ASW_ANAT_WRIST_FLEXION],
                               u[ASW_ANAT_ULNAR_DEVIATION]};
   aswNum Ry[9], T[9];
   asw_poseFromAngles(p, q, Ry, T);
@@ -84,7 +84,7 @@ void asw_poseFromAnatomical(aswPose* p, aswNum (*dxdu)[ASW_NDOF], const aswNum u
   dxdu[ASW_ANAT_ULNAR_DEVIATION][6] = 1;
   dxdu[ASW_ANAT_SHOULDER_FLEXION][1] = -1;
   for (int j = 0; j < 3; j++) {
-    dxdu[ASW_ANAT_SHOULDER_ABDUCTION][j] = -Ry[3 * j];  // -(Ry e_x), u = -a3
+    dxdu[ASW_ANAT_SHOULDER_ABDUCTION][j] = -Ry[3 * j];    // -(Ry e_x), u = -a3
     dxdu[ASW_ANAT_EXTERNAL_ROTATION][j] = -T[3 * j + 2];  // -(Ry Rx e_z), u = -a2
   }
 }
@@ -100,30 +100,38 @@ static const int kBlockFirst[4] = {0, 3, 4, 5}, kBlockCount[4] = {3, 1, 1, 2};
 
 // Rows of the balance equations: for each balanced block, an orthonormal basis (in coordinate
 // space) of the block's directions orthogonal to the tested direction w. Returns the count.
-static int balanceRows(aswNum rows[ASW_NDOF][ASW_NDOF], unsigned balance, const aswNum w[ASW_NDOF]) {
+static int balanceRows(aswNum rows[ASW_NDOF][ASW_NDOF], unsigned balance,
+                       const aswNum w[ASW_NDOF]) {
   int nr = 0;
   for (int b = 0; b < 4; b++) {
     if (!(balance & (1u << b))) continue;
     const int j0 = kBlockFirst[b], j1 = kBlockFirst[b] + kBlockCount[b];
     // The tested direction's part in this block, unit (zero when it does not move the block).
     aswNum wb[ASW_NDOF] = {0}, ww = 0;
-    for (int j = j0; j < j1; j++) wb[j] = w[j], ww += w[j] * w[j];
-    for (int j = j0; j < j1 && ww > 0; j++) wb[j] /= sqrt(ww);
+    for (int j = j0; j < j1; j++)
+      wb[j] = w[j], ww += w[j] * w[j];
+    for (int j = j0; j < j1 && ww > 0; j++)
+      wb[j] /= sqrt(ww);
     for (int c = j0; c < j1; c++) {
       // e_c minus its part along wb and along the rows taken so far (Gram-Schmidt).
       aswNum z[ASW_NDOF] = {0};
       z[c] = 1;
-      for (int j = 0; j < ASW_NDOF; j++) z[j] -= wb[c] * wb[j];
+      for (int j = 0; j < ASW_NDOF; j++)
+        z[j] -= wb[c] * wb[j];
       for (int r = 0; r < nr; r++) {
         aswNum d = 0;
-        for (int j = 0; j < ASW_NDOF; j++) d += z[j] * rows[r][j];
-        for (int j = 0; j < ASW_NDOF; j++) z[j] -= d * rows[r][j];
+        for (int j = 0; j < ASW_NDOF; j++)
+          d += z[j] * rows[r][j];
+        for (int j = 0; j < ASW_NDOF; j++)
+          z[j] -= d * rows[r][j];
       }
       aswNum n2 = 0;
-      for (int j = 0; j < ASW_NDOF; j++) n2 += z[j] * z[j];
+      for (int j = 0; j < ASW_NDOF; j++)
+        n2 += z[j] * z[j];
       if (n2 < 1e-12) continue;  // the tested direction itself, or dependent on the rows taken
       const aswNum inv = 1 / sqrt(n2);
-      for (int j = 0; j < ASW_NDOF; j++) rows[nr][j] = z[j] * inv;
+      for (int j = 0; j < ASW_NDOF; j++)
+        rows[nr][j] = z[j] * inv;
       nr++;
     }
   }
@@ -146,7 +154,8 @@ aswStatus asw_jointStrength(const aswModel* m, const aswNum u[ASW_NANAT], int ac
   asw_poseFromAnatomical(&p, dxdu, u);
   aswNum w[ASW_NDOF];
   const int sense = kActionSense[action];
-  for (int j = 0; j < ASW_NDOF; j++) w[j] = sense * dxdu[kActionAngle[action]][j];
+  for (int j = 0; j < ASW_NDOF; j++)
+    w[j] = sense * dxdu[kActionAngle[action]][j];
 
   aswNum len[ASW_MAXMUS], arm[ASW_MAXMUS * ASW_NDOF];
   asw_muscleGeometry(m, &p, len, arm);
@@ -163,13 +172,15 @@ aswStatus asw_jointStrength(const aswModel* m, const aswNum u[ASW_NANAT], int ac
     const aswNum fa = m->mus[i].F0 * asw_f1(x) * f2, fp = m->mus[i].F0 * asw_f3(x);
     const aswNum* r = arm + i * ASW_NDOF;
     aswNum rw = 0;
-    for (int j = 0; j < ASW_NDOF; j++) rw += r[j] * w[j];
+    for (int j = 0; j < ASW_NDOF; j++)
+      rw += r[j] * w[j];
     cost[i] = -fa * rw;  // the LP minimizes
     passive += fp * rw;
     s->moment_full[i] = fa * rw;
     for (int k = 0; k < nr; k++) {
       aswNum rk = 0;
-      for (int j = 0; j < ASW_NDOF; j++) rk += r[j] * rows[k][j];
+      for (int j = 0; j < ASW_NDOF; j++)
+        rk += r[j] * rows[k][j];
       A[k * n + i] = fa * rk;
       b[k] -= fp * rk;
     }
@@ -183,11 +194,13 @@ aswStatus asw_jointStrength(const aswModel* m, const aswNum u[ASW_NANAT], int ac
   if (nr == 0) {
     // No balance equation: each muscle at 1 when it adds to the moment, else 0 (the LP's
     // optimum in closed form; the reduced costs are the costs).
-    for (int i = 0; i < n; i++) a[i] = cost[i] < 0 ? 1 : 0, dcost[i] = cost[i];
+    for (int i = 0; i < n; i++)
+      a[i] = cost[i] < 0 ? 1 : 0, dcost[i] = cost[i];
     s->status = ASW_SOLVE_OPTIMAL;
   } else {
     aswNum lo[ASW_MAXMUS], hi[ASW_MAXMUS];
-    for (int i = 0; i < n; i++) lo[i] = 0, hi[i] = 1;
+    for (int i = 0; i < n; i++)
+      lo[i] = 0, hi[i] = 1;
     aswLpInfo info;
     aswStatus st = aswq_lpSolve(a, NULL, dcost, &info, cost, A, b, lo, hi, nr, n, NULL);
     if (st != ASW_OK) return st;
@@ -195,13 +208,15 @@ aswStatus asw_jointStrength(const aswModel* m, const aswNum u[ASW_NANAT], int ac
     s->iterations = info.iterations;
     if (info.status != ASW_SOLVE_OPTIMAL) {
       // No activations in [0, 1] hold the balanced joints at this posture: no strength.
-      for (int i = 0; i < n; i++) a[i] = 0;
+      for (int i = 0; i < n; i++)
+        a[i] = 0;
       s->torque = 0;
       return ASW_OK;
     }
   }
   aswNum tau = passive, cmax = 1;
-  for (int i = 0; i < n; i++) cmax = fmax(cmax, fabs(cost[i]));
+  for (int i = 0; i < n; i++)
+    cmax = fmax(cmax, fabs(cost[i]));
   for (int i = 0; i < n; i++) {
     a[i] = a[i] < 0 ? 0 : (a[i] > 1 ? 1 : a[i]);
     s->act[i] = a[i];
@@ -216,7 +231,8 @@ aswStatus asw_jointStrength(const aswModel* m, const aswNum u[ASW_NANAT], int ac
   aswNum res = 0;
   for (int k = 0; k < nr; k++) {
     aswNum e = -b[k];
-    for (int i = 0; i < n; i++) e += A[k * n + i] * a[i];
+    for (int i = 0; i < n; i++)
+      e += A[k * n + i] * a[i];
     if (fabs(e) > res) res = fabs(e);
   }
   s->residual = res;

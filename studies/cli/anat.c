@@ -8,17 +8,24 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
 #include "armsweep_units.h"
+#include "cli.h"
 
-const char* const cli_anatKeys[ASW_NANAT] = {
-    "elbow", "pronation", "wrist-flexion", "wrist-deviation",
-    "shoulder-flexion", "shoulder-abduction", "shoulder-rotation"};
+const char* const cli_anatKeys[ASW_NANAT] = {"elbow",
+                                             "pronation",
+                                             "wrist-flexion",
+                                             "wrist-deviation",
+                                             "shoulder-flexion",
+                                             "shoulder-abduction",
+                                             "shoulder-rotation"};
 
-const char* const cli_anatColumns[ASW_NANAT] = {
-    "elbow_flexion_deg",         "pronation_deg",        "wrist_flexion_deg",
-    "wrist_ulnar_deviation_deg", "shoulder_flexion_deg", "shoulder_abduction_deg",
-    "shoulder_external_rotation_deg"};
+const char* const cli_anatColumns[ASW_NANAT] = {"elbow_flexion_deg",
+                                                "pronation_deg",
+                                                "wrist_flexion_deg",
+                                                "wrist_ulnar_deviation_deg",
+                                                "shoulder_flexion_deg",
+                                                "shoulder_abduction_deg",
+                                                "shoulder_external_rotation_deg"};
 
 // Arm hanging (shoulder angles 0), elbow flexed 90, mid-pronation (90), wrist neutral.
 const double cli_anatBase[ASW_NANAT] = {90, 90, 0, 0, 0, 0, 0};
@@ -72,8 +79,7 @@ int cli_parseAnatPose(const char* s, double pose_deg[ASW_NANAT]) {
       return -1;
     }
     if (fabs(v) > 360) {
-      cli_error("--pose: %s = %g deg out of range (must be within -360..360)", cli_anatKeys[j],
-                v);
+      cli_error("--pose: %s = %g deg out of range (must be within -360..360)", cli_anatKeys[j], v);
       return -1;
     }
     pose_deg[j] = v;
@@ -87,7 +93,8 @@ int cli_parseAnatPose(const char* s, double pose_deg[ASW_NANAT]) {
 }
 
 void cli_anatToRad(double u[ASW_NANAT], const double deg[ASW_NANAT]) {
-  for (int j = 0; j < ASW_NANAT; j++) u[j] = aswu_deg(deg[j]);
+  for (int j = 0; j < ASW_NANAT; j++)
+    u[j] = aswu_deg(deg[j]);
 }
 
 // Table 1 angle (alpha_1..9 -> 0..8) behind each anatomical angle and the sign s with

@@ -47,7 +47,8 @@ static int cockpitOption(CliCaseOptions* o, int ch, const char* arg) {
         cli_error("--center: expected X,Y,Z in mm (e.g. 400,180,-150), got '%s'", arg);
         return -1;
       }
-      for (int i = 0; i < 3; i++) ck->center[i] = aswu_mm(c[i]);
+      for (int i = 0; i < 3; i++)
+        ck->center[i] = aswu_mm(c[i]);
       return 1;
     }
     case CLI_OPT_TILT:
@@ -84,8 +85,7 @@ static int cockpitOption(CliCaseOptions* o, int ch, const char* arg) {
     case CLI_OPT_TO:
       return cli_parseNum(arg, "--to", &o->to_deg) ? -1 : 1;
     case CLI_OPT_DURATION:
-      return numberIn(arg, "--duration", 0, 3600, 1, "s", "> 0 and <= 3600", &o->duration) ? -1
-                                                                                          : 1;
+      return numberIn(arg, "--duration", 0, 3600, 1, "s", "> 0 and <= 3600", &o->duration) ? -1 : 1;
     case CLI_OPT_CSV:
       o->csv = arg;
       return 1;
@@ -222,8 +222,10 @@ int cli_caseInputs(const CliCaseOptions* o, const char** inputs, char* buf, size
   cli_subjectInputs(&o->subj, "paper", inputs, buf, cap);
   n = 2;
   inputs[n++] = o->csv;
-  for (int i = 0; i < o->nmesh; i++) inputs[n++] = o->mesh[i];
-  for (int i = 0; i < o->nrim; i++) inputs[n++] = o->rim[i];
+  for (int i = 0; i < o->nmesh; i++)
+    inputs[n++] = o->mesh[i];
+  for (int i = 0; i < o->nrim; i++)
+    inputs[n++] = o->rim[i];
   return n;
 }
 
@@ -232,7 +234,8 @@ int cli_caseInputs(const CliCaseOptions* o, const char** inputs, char* buf, size
 
 void cli_caseClose(CliCase* k) {
   aswg_clearanceFree(k->clearance);
-  for (int i = 0; i < k->nmesh; i++) aswg_meshFree(k->mesh[i]);
+  for (int i = 0; i < k->nmesh; i++)
+    aswg_meshFree(k->mesh[i]);
   if (k->have_profile) asw_profileFree(&k->profile);
   free(k->model);
   memset(k, 0, sizeof(*k));

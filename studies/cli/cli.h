@@ -14,11 +14,11 @@
 
 // Exit codes (docs/cli.md).
 enum {
-  CLI_EXIT_OK = 0,          // done; every case/frame complete (failed frames count as complete)
-  CLI_EXIT_USAGE = 1,       // bad command line or bad input file (message names file:line)
-  CLI_EXIT_IO = 2,          // cannot read or write a file
-  CLI_EXIT_FAILED = 3,      // complete, but some frames or cases could not be solved
-  CLI_EXIT_INTERNAL = 4     // internal error (a bug: please report)
+  CLI_EXIT_OK = 0,       // done; every case/frame complete (failed frames count as complete)
+  CLI_EXIT_USAGE = 1,    // bad command line or bad input file (message names file:line)
+  CLI_EXIT_IO = 2,       // cannot read or write a file
+  CLI_EXIT_FAILED = 3,   // complete, but some frames or cases could not be solved
+  CLI_EXIT_INTERNAL = 4  // internal error (a bug: please report)
 };
 
 typedef struct CliCommand_ {
@@ -162,12 +162,14 @@ typedef struct CliSubject_ {
   int side_given;
 } CliSubject;
 
-#define CLI_MODEL_OPTIONS                                                               \
-  {"model", required_argument, 0, CLI_OPT_MODEL},                                      \
-      {"subject", required_argument, 0, CLI_OPT_SUBJECT},                              \
-      {"stature", required_argument, 0, CLI_OPT_STATURE},                              \
-      {"mass", required_argument, 0, CLI_OPT_MASS}
-#define CLI_SIDE_OPTION {"side", required_argument, 0, CLI_OPT_SIDE}
+#define CLI_MODEL_OPTIONS                                   \
+  {"model", required_argument, 0, CLI_OPT_MODEL},           \
+      {"subject", required_argument, 0, CLI_OPT_SUBJECT},   \
+      {"stature", required_argument, 0, CLI_OPT_STATURE}, { \
+    "mass", required_argument, 0, CLI_OPT_MASS              \
+  }
+#define CLI_SIDE_OPTION \
+  { "side", required_argument, 0, CLI_OPT_SIDE }
 
 int cli_subjectOption(CliSubject* s, int ch, const char* arg);
 // Both --stature and --mass or neither; --subject not with --model, --stature or --mass.
@@ -192,9 +194,11 @@ typedef struct CliSweep_ {
   double pose[ASW_NANAT];  // base posture [deg]
 } CliSweep;
 
-#define CLI_SWEEP_OPTIONS                                                              \
+#define CLI_SWEEP_OPTIONS                                                                 \
   {"from", required_argument, 0, CLI_OPT_FROM}, {"to", required_argument, 0, CLI_OPT_TO}, \
-      {"step", required_argument, 0, CLI_OPT_STEP}, {"pose", required_argument, 0, CLI_OPT_POSE}
+      {"step", required_argument, 0, CLI_OPT_STEP}, {                                     \
+    "pose", required_argument, 0, CLI_OPT_POSE                                            \
+  }
 
 void cli_sweepInit(CliSweep* w);  // step 5 deg, the default base posture
 
@@ -293,86 +297,86 @@ typedef struct CliCaseOptions_ {
   double reach_margin;  // [m]; < 0: aswg_reachDefaultMargin of the subject's model
 } CliCaseOptions;
 
-#define CLI_CASE_OPTIONS                                                                     \
-  CLI_MODEL_OPTIONS, CLI_SIDE_OPTION, {"center", required_argument, 0, CLI_OPT_CENTER},      \
-      {"tilt", required_argument, 0, CLI_OPT_TILT},                                        \
-      {"radius", required_argument, 0, CLI_OPT_RADIUS},                                    \
-      {"knob-angle", required_argument, 0, CLI_OPT_KNOB_ANGLE},                            \
-      {"knob-offset", required_argument, 0, CLI_OPT_KNOB_OFFSET},                          \
-      {"knob-height", required_argument, 0, CLI_OPT_KNOB_HEIGHT},                          \
+#define CLI_CASE_OPTIONS                                                                          \
+  CLI_MODEL_OPTIONS, CLI_SIDE_OPTION, {"center", required_argument, 0, CLI_OPT_CENTER},           \
+      {"tilt", required_argument, 0, CLI_OPT_TILT},                                               \
+      {"radius", required_argument, 0, CLI_OPT_RADIUS},                                           \
+      {"knob-angle", required_argument, 0, CLI_OPT_KNOB_ANGLE},                                   \
+      {"knob-offset", required_argument, 0, CLI_OPT_KNOB_OFFSET},                                 \
+      {"knob-height", required_argument, 0, CLI_OPT_KNOB_HEIGHT},                                 \
       {"grip", required_argument, 0, CLI_OPT_GRIP}, {"from", required_argument, 0, CLI_OPT_FROM}, \
-      {"to", required_argument, 0, CLI_OPT_TO},                                            \
-      {"duration", required_argument, 0, CLI_OPT_DURATION},                                \
-      {"csv", required_argument, 0, CLI_OPT_CSV},                                          \
-      {"smooth", required_argument, 0, CLI_OPT_SMOOTH},                                    \
-      {"rate", required_argument, 0, CLI_OPT_RATE},                                        \
-      {"knob", required_argument, 0, CLI_OPT_KNOB},                                        \
-      {"torque", required_argument, 0, CLI_OPT_TORQUE},                                    \
-      {"friction", required_argument, 0, CLI_OPT_FRICTION},                                \
-      {"stiffness", required_argument, 0, CLI_OPT_STIFFNESS},                              \
-      {"criterion", required_argument, 0, CLI_OPT_CRITERION},                              \
-      {"no-loads", no_argument, 0, CLI_OPT_NO_LOADS},                                      \
-      {"cockpit-mesh", required_argument, 0, CLI_OPT_MESH},                                \
-      {"mesh-units", required_argument, 0, CLI_OPT_MESH_UNITS},                            \
-      {"rim-tube", required_argument, 0, CLI_OPT_RIM_TUBE},                                \
-      {"rim-mesh", required_argument, 0, CLI_OPT_RIM_MESH},                                \
-      {"reach-check", no_argument, 0, CLI_OPT_REACH_CHECK},                                \
-      {"skip-unreachable", no_argument, 0, CLI_OPT_SKIP_UNREACHABLE},                      \
-      {"reach-samples", required_argument, 0, CLI_OPT_REACH_SAMPLES},                      \
-      {"reach-kind", required_argument, 0, CLI_OPT_REACH_KIND},                            \
-      {"reach-margin", required_argument, 0, CLI_OPT_REACH_MARGIN}
+      {"to", required_argument, 0, CLI_OPT_TO},                                                   \
+      {"duration", required_argument, 0, CLI_OPT_DURATION},                                       \
+      {"csv", required_argument, 0, CLI_OPT_CSV},                                                 \
+      {"smooth", required_argument, 0, CLI_OPT_SMOOTH},                                           \
+      {"rate", required_argument, 0, CLI_OPT_RATE}, {"knob", required_argument, 0, CLI_OPT_KNOB}, \
+      {"torque", required_argument, 0, CLI_OPT_TORQUE},                                           \
+      {"friction", required_argument, 0, CLI_OPT_FRICTION},                                       \
+      {"stiffness", required_argument, 0, CLI_OPT_STIFFNESS},                                     \
+      {"criterion", required_argument, 0, CLI_OPT_CRITERION},                                     \
+      {"no-loads", no_argument, 0, CLI_OPT_NO_LOADS},                                             \
+      {"cockpit-mesh", required_argument, 0, CLI_OPT_MESH},                                       \
+      {"mesh-units", required_argument, 0, CLI_OPT_MESH_UNITS},                                   \
+      {"rim-tube", required_argument, 0, CLI_OPT_RIM_TUBE},                                       \
+      {"rim-mesh", required_argument, 0, CLI_OPT_RIM_MESH},                                       \
+      {"reach-check", no_argument, 0, CLI_OPT_REACH_CHECK},                                       \
+      {"skip-unreachable", no_argument, 0, CLI_OPT_SKIP_UNREACHABLE},                             \
+      {"reach-samples", required_argument, 0, CLI_OPT_REACH_SAMPLES},                             \
+      {"reach-kind", required_argument, 0, CLI_OPT_REACH_KIND}, {                                 \
+    "reach-margin", required_argument, 0, CLI_OPT_REACH_MARGIN                                    \
+  }
 
 // The help of these options, for a command's usage text.
-#define CLI_CASE_OPTIONS_HELP \
-    "Model and subject:\n" \
-    "  --model NAME|FILE     model file, or a shipped model name (default: paper)\n" \
-    "  --subject NAME|FILE   a subject profile (a shipped name or a profile file,\n" \
-    "                        docs/profiles.md): its model (default corrected), size, side,\n" \
-    "                        strength and joint limits; not with --model/--stature/--mass\n" \
-    "  --stature M           scale the model to a subject of this stature [m]\n" \
-    "  --mass KG             ... and this body mass [kg] (both or neither)\n" \
-    "  --side right|left     steering arm (default right)\n" \
-    "Cockpit (defaults: docs/cockpit.md):\n" \
-    "  --center X,Y,Z        wheel centre from the shoulder [mm] (default 400,180,-150)\n" \
-    "  --tilt DEG            wheel inclination from vertical (default 25)\n" \
-    "  --radius MM           rim radius (default 190)\n" \
-    "  --knob-angle DEG      knob position at steering angle 0, ccw from 12 o'clock (default -90)\n" \
-    "  --knob-offset MM      radial offset of the knob from the rim line (default 0)\n" \
-    "  --knob-height MM      grip point above the rim plane (default 50)\n" \
-    "  --grip fist|palm      hand axis on the knob axis: fist (little finger to thumb, default)\n" \
-    "                        or palm (palm normal into the knob)\n" \
-    "Steering angle:\n" \
-    "  --from DEG --to DEG   minimum-jerk turn between these angles (default 0 to 180)\n" \
-    "  --duration S          turn duration (default 8)\n" \
-    "  --csv FILE            measured angle instead: rows 'time_s,angle_deg' (smoothed)\n" \
-    "  --smooth S            smoothing half-width for --csv [s] (default 2.5 samples)\n" \
-    "  --rate HZ             frames per second (default 100)\n" \
-    "Loads (inverse dynamics, activations, reactions; docs/model.md):\n" \
-    "  --knob free|torque    the paper's free knob (default), or the hand must apply the\n" \
-    "                        steering torque about the wheel axis\n" \
-    "  --torque NM           constant resisting torque (implies --knob torque)\n" \
-    "  --friction NM         Coulomb friction torque (implies --knob torque)\n" \
-    "  --stiffness NM_RAD    self-centring stiffness (implies --knob torque)\n" \
-    "  --criterion qp|paper|minmax|poly   activation criterion (default qp: min sum a^2)\n" \
-    "  --no-loads            posture only\n" \
-    "Cockpit clearance (docs/geometry.md, \"Arm clearance\"):\n" \
-    "  --cockpit-mesh FILE   cockpit surfaces (dashboard, door trim, ...) in the cockpit frame:\n" \
-    "                        OFF, OBJ, STL or PLY; repeat for several files. Adds per-frame\n" \
-    "                        clearance columns per arm segment and an interference flag\n" \
-    "  --mesh-units mm|m     unit of the mesh files (default mm)\n" \
-    "  --rim-tube MM         the rim the hand holds is built from the wheel (centre, tilt,\n" \
-    "                        radius) with this tube radius (default 15; 0: no rim)\n" \
-    "  --rim-mesh FILE       the steering wheel as a file instead (repeatable); the hand may\n" \
-    "                        touch it, the forearm only at the wrist\n" \
-    "Reach (docs/geometry.md, \"Reach envelope\"):\n" \
-    "  --reach-check         before solving, print the share of the knob path inside the\n" \
-    "                        subject's reach envelope\n" \
-    "  --skip-unreachable    ... and skip the case (exit 3, nothing written) when the knob path\n" \
-    "                        leaves it\n" \
-    "  --reach-samples N     joint-space samples of the envelope (default 50000)\n" \
-    "  --reach-kind alpha|hull  envelope kind (default alpha)\n" \
-    "  --reach-margin MM     knob points this close to the envelope count as inside\n" \
-    "                        (default 10 % of the arm's length, docs/geometry.md)\n"
+#define CLI_CASE_OPTIONS_HELP                                                                      \
+  "Model and subject:\n"                                                                           \
+  "  --model NAME|FILE     model file, or a shipped model name (default: paper)\n"                 \
+  "  --subject NAME|FILE   a subject profile (a shipped name or a profile file,\n"                 \
+  "                        docs/profiles.md): its model (default corrected), size, side,\n"        \
+  "                        strength and joint limits; not with --model/--stature/--mass\n"         \
+  "  --stature M           scale the model to a subject of this stature [m]\n"                     \
+  "  --mass KG             ... and this body mass [kg] (both or neither)\n"                        \
+  "  --side right|left     steering arm (default right)\n"                                         \
+  "Cockpit (defaults: docs/cockpit.md):\n"                                                         \
+  "  --center X,Y,Z        wheel centre from the shoulder [mm] (default 400,180,-150)\n"           \
+  "  --tilt DEG            wheel inclination from vertical (default 25)\n"                         \
+  "  --radius MM           rim radius (default 190)\n"                                             \
+  "  --knob-angle DEG      knob position at steering angle 0, ccw from 12 o'clock (default -90)\n" \
+  "  --knob-offset MM      radial offset of the knob from the rim line (default 0)\n"              \
+  "  --knob-height MM      grip point above the rim plane (default 50)\n"                          \
+  "  --grip fist|palm      hand axis on the knob axis: fist (little finger to thumb, default)\n"   \
+  "                        or palm (palm normal into the knob)\n"                                  \
+  "Steering angle:\n"                                                                              \
+  "  --from DEG --to DEG   minimum-jerk turn between these angles (default 0 to 180)\n"            \
+  "  --duration S          turn duration (default 8)\n"                                            \
+  "  --csv FILE            measured angle instead: rows 'time_s,angle_deg' (smoothed)\n"           \
+  "  --smooth S            smoothing half-width for --csv [s] (default 2.5 samples)\n"             \
+  "  --rate HZ             frames per second (default 100)\n"                                      \
+  "Loads (inverse dynamics, activations, reactions; docs/model.md):\n"                             \
+  "  --knob free|torque    the paper's free knob (default), or the hand must apply the\n"          \
+  "                        steering torque about the wheel axis\n"                                 \
+  "  --torque NM           constant resisting torque (implies --knob torque)\n"                    \
+  "  --friction NM         Coulomb friction torque (implies --knob torque)\n"                      \
+  "  --stiffness NM_RAD    self-centring stiffness (implies --knob torque)\n"                      \
+  "  --criterion qp|paper|minmax|poly   activation criterion (default qp: min sum a^2)\n"          \
+  "  --no-loads            posture only\n"                                                         \
+  "Cockpit clearance (docs/geometry.md, \"Arm clearance\"):\n"                                     \
+  "  --cockpit-mesh FILE   cockpit surfaces (dashboard, door trim, ...) in the cockpit frame:\n"   \
+  "                        OFF, OBJ, STL or PLY; repeat for several files. Adds per-frame\n"       \
+  "                        clearance columns per arm segment and an interference flag\n"           \
+  "  --mesh-units mm|m     unit of the mesh files (default mm)\n"                                  \
+  "  --rim-tube MM         the rim the hand holds is built from the wheel (centre, tilt,\n"        \
+  "                        radius) with this tube radius (default 15; 0: no rim)\n"                \
+  "  --rim-mesh FILE       the steering wheel as a file instead (repeatable); the hand may\n"      \
+  "                        touch it, the forearm only at the wrist\n"                              \
+  "Reach (docs/geometry.md, \"Reach envelope\"):\n"                                                \
+  "  --reach-check         before solving, print the share of the knob path inside the\n"          \
+  "                        subject's reach envelope\n"                                             \
+  "  --skip-unreachable    ... and skip the case (exit 3, nothing written) when the knob path\n"   \
+  "                        leaves it\n"                                                            \
+  "  --reach-samples N     joint-space samples of the envelope (default 50000)\n"                  \
+  "  --reach-kind alpha|hull  envelope kind (default alpha)\n"                                     \
+  "  --reach-margin MM     knob points this close to the envelope count as inside\n"               \
+  "                        (default 10 % of the arm's length, docs/geometry.md)\n"
 
 void cli_caseInit(CliCaseOptions* o);
 int cli_caseOption(CliCaseOptions* o, int ch, const char* arg);

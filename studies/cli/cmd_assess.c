@@ -65,9 +65,10 @@ int cmd_assess(int argc, char** argv) {
   const long long ncases = (long long)s.ncases, nsub = s.nsubjects;
   asws_freeStudy(&s);
   if (ncases != nsub) {
-    cli_error("assess: '%s' has %lld cases for %lld subject%s: assess takes one layout (no swept "
-              "parameter); sweep layouts with 'armsweep run' and 'armsweep report'",
-              layout, ncases, nsub, nsub == 1 ? "" : "s");
+    cli_error(
+        "assess: '%s' has %lld cases for %lld subject%s: assess takes one layout (no swept "
+        "parameter); sweep layouts with 'armsweep run' and 'armsweep report'",
+        layout, ncases, nsub, nsub == 1 ? "" : "s");
     return CLI_EXIT_USAGE;
   }
   char dir[4096];

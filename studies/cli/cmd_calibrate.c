@@ -6,9 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "armsweep_io.h"
 #include "calibrate.h"
 #include "cli.h"
-#include "armsweep_io.h"
 
 const char cmd_calibrate_usage[] =
     "usage: armsweep calibrate FILE [--check] [--evaluate MODEL] [-o OUT.csv]\n"
@@ -44,9 +44,15 @@ static int parseArgs(int argc, char** argv, CalArgs* a) {
   int ch;
   while ((ch = getopt_long(argc, argv, "o:", opts, NULL)) != -1) {
     switch (ch) {
-      case 'c': a->check = 1; break;
-      case 'e': a->evaluate = optarg; break;
-      case 'o': a->out = optarg; break;
+      case 'c':
+        a->check = 1;
+        break;
+      case 'e':
+        a->evaluate = optarg;
+        break;
+      case 'o':
+        a->out = optarg;
+        break;
       default:
         cli_error("calibrate: unknown or incomplete option '%s' (see 'armsweep help calibrate')",
                   argv[optind - 1]);
@@ -63,8 +69,9 @@ static int parseArgs(int argc, char** argv, CalArgs* a) {
     return -1;
   }
   if (a->check && a->evaluate) {
-    cli_error("calibrate: --check compares the fit with the model file; it does not go with "
-              "--evaluate");
+    cli_error(
+        "calibrate: --check compares the fit with the model file; it does not go with "
+        "--evaluate");
     return -1;
   }
   return 0;
@@ -94,8 +101,8 @@ static int writeCsv(const char* path, const char* const* inputs, int ninputs, co
 
 static void printTable(const aswsCalib* c, const aswNum* base, const aswNum* tau,
                        const char* label) {
-  printf("\n%-28s %-8s %-7s %16s %9s %9s %7s\n", "measurement", "use", "source",
-         "published [N m]", "base", label, "inside");
+  printf("\n%-28s %-8s %-7s %16s %9s %9s %7s\n", "measurement", "use", "source", "published [N m]",
+         "base", label, "inside");
   for (int k = 0; k < c->nmeas; k++) {
     const aswsCalMeas* M = &c->meas[k];
     char pub[40];
@@ -121,7 +128,8 @@ int cmd_calibrate(int argc, char** argv) {
   }
   // The model before the fit: every group factor 1, i.e. the file's F0_N.
   aswNum ones[ASWS_CAL_MAXGROUP], base[ASWS_CAL_MAXMEAS], tau[ASWS_CAL_MAXMEAS];
-  for (int g = 0; g < ASWS_CAL_MAXGROUP; g++) ones[g] = 1;
+  for (int g = 0; g < ASWS_CAL_MAXGROUP; g++)
+    ones[g] = 1;
   aswModel* m = malloc(sizeof(*m));
   if (!m) {
     free(c);
@@ -154,15 +162,17 @@ int cmd_calibrate(int argc, char** argv) {
       free(c);
       return CLI_EXIT_INTERNAL;
     }
-    printf("fit: BOBYQA, %d evaluations, NLopt result %d; chi2 %.4f over %d fitted measurements "
-           "(objective with regularization %.4f)\n",
-           r.evaluations, r.nlopt_result, r.chi2_fit, r.n_fit, r.objective);
+    printf(
+        "fit: BOBYQA, %d evaluations, NLopt result %d; chi2 %.4f over %d fitted measurements "
+        "(objective with regularization %.4f)\n",
+        r.evaluations, r.nlopt_result, r.chi2_fit, r.n_fit, r.objective);
     printf("\n%-22s %9s %9s %9s   %s\n", "group", "factor", "lower", "upper", "muscles");
     for (int g = 0; g < c->ngroups; g++) {
       const aswsCalGroup* G = &c->groups[g];
       printf("%-22s %9.4f %9.4f %9.4f   ", G->name, r.factor[g], G->lo, G->hi);
-      for (int k = 0; k < G->nmus; k++) printf("%s%s", k ? ", " : "", c->model.mus[G->mus[k]].name);
-      printf("%s\n", r.at_bound[g] < 0 ? "  (at the lower bound)"
+      for (int k = 0; k < G->nmus; k++)
+        printf("%s%s", k ? ", " : "", c->model.mus[G->mus[k]].name);
+      printf("%s\n", r.at_bound[g] < 0   ? "  (at the lower bound)"
                      : r.at_bound[g] > 0 ? "  (at the upper bound)"
                                          : "");
     }

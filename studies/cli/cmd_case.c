@@ -7,14 +7,14 @@
 #include <string.h>
 #include <time.h>
 
-#include "aswg.h"
-#include "clearance.h"
-#include "cli.h"
 #include "armsweep_io.h"
 #include "armsweep_units.h"
+#include "aswg.h"
 #include "case.h"
-#include "study.h"
+#include "clearance.h"
+#include "cli.h"
 #include "reach.h"
+#include "study.h"
 
 const char cmd_case_usage[] =
     "usage: armsweep case [OPTIONS] [-o OUT.csv]\n"
@@ -23,8 +23,7 @@ const char cmd_case_usage[] =
     "(Table 1), H (Eq. 1), residuals, each body's pose and velocity in the cockpit frame, and\n"
     "the loads. A summary goes to stdout (stderr when the CSV does). mm and degrees on the\n"
     "command line (docs/cli.md, docs/cockpit.md).\n"
-    "\n"
-    CLI_CASE_OPTIONS_HELP
+    "\n" CLI_CASE_OPTIONS_HELP
     "A case of a run:\n"
     "  --run OUT --case N    case N of the run in OUT, from the run's own study (no other case\n"
     "                        options); the recomputed record is compared with the stored one\n"
@@ -68,14 +67,21 @@ static int parseArgs(int argc, char** argv, CaseArgs* a) {
       continue;
     }
     switch (ch) {
-      case 'o': a->out = optarg; break;
-      case OPT_YES: a->yes = 1; break;
-      case OPT_RUN: a->run = optarg; break;
+      case 'o':
+        a->out = optarg;
+        break;
+      case OPT_YES:
+        a->yes = 1;
+        break;
+      case OPT_RUN:
+        a->run = optarg;
+        break;
       case OPT_CASE:
         if (cli_parseCount(optarg, "--case", 0, 2147483647L, &a->index)) return -1;
         a->have_index = 1;
         break;
-      default: return cli_badOption("case", argv);
+      default:
+        return cli_badOption("case", argv);
     }
   }
   if (cli_noArguments("case", argc, argv)) return -1;
@@ -92,18 +98,21 @@ static int parseArgs(int argc, char** argv, CaseArgs* a) {
 
 static void writeHeader(FILE* f, const aswModel* m, int loads, int clearance) {
   fprintf(f, "time_s,theta_deg,dtheta_deg_s,status,status_code,flags,iterations,H");
-  for (int i = 1; i <= ASW_NANGLE; i++) fprintf(f, ",alpha%d_deg", i);
+  for (int i = 1; i <= ASW_NANGLE; i++)
+    fprintf(f, ",alpha%d_deg", i);
   fprintf(f, ",grip_residual_m,stationarity");
   for (int k = 0; k < ASW_NBODY; k++) {
     const char* b = asw_bodyName(k);
     fprintf(f, ",%s_x_mm,%s_y_mm,%s_z_mm,%s_qw,%s_qx,%s_qy,%s_qz", b, b, b, b, b, b, b);
-    fprintf(f, ",%s_vx_mm_s,%s_vy_mm_s,%s_vz_mm_s,%s_wx_deg_s,%s_wy_deg_s,%s_wz_deg_s", b, b, b,
-            b, b, b);
+    fprintf(f, ",%s_vx_mm_s,%s_vy_mm_s,%s_vz_mm_s,%s_wx_deg_s,%s_wy_deg_s,%s_wz_deg_s", b, b, b, b,
+            b, b);
   }
   if (loads) {
     fprintf(f, ",demand,torque_required_Nm,capacity_Nm,margin_Nm,eq_residual,act_status");
-    for (int i = 0; i < m->nmus; i++) cli_csvColumn(f, "act_", m->mus[i].name, "");
-    for (int i = 0; i < m->nmus; i++) cli_csvColumn(f, "force_", m->mus[i].name, "_N");
+    for (int i = 0; i < m->nmus; i++)
+      cli_csvColumn(f, "act_", m->mus[i].name, "");
+    for (int i = 0; i < m->nmus; i++)
+      cli_csvColumn(f, "force_", m->mus[i].name, "_N");
     for (int j = 0; j < ASW_NJOINT; j++) {
       const char* n = asw_jointName(j);
       fprintf(f, ",%s_Fx_N,%s_Fy_N,%s_Fz_N,%s_Mx_Nm,%s_My_Nm,%s_Mz_Nm", n, n, n, n, n, n);
@@ -121,8 +130,10 @@ static void writeHeader(FILE* f, const aswModel* m, int loads, int clearance) {
 static void writeLoads(FILE* f, const aswFrame* fr, aswSide side) {
   fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.3e,%d", fr->demand, fr->torque_required, fr->capacity,
           fr->margin, fr->eq_residual, fr->act_status);
-  for (int i = 0; i < fr->nmus; i++) fprintf(f, ",%.9g", fr->act[i]);
-  for (int i = 0; i < fr->nmus; i++) fprintf(f, ",%.9g", fr->mforce[i]);
+  for (int i = 0; i < fr->nmus; i++)
+    fprintf(f, ",%.9g", fr->act[i]);
+  for (int i = 0; i < fr->nmus; i++)
+    fprintf(f, ",%.9g", fr->mforce[i]);
   for (int j = 0; j < ASW_NJOINT; j++) {
     double F[3], M[3];
     memcpy(F, fr->rforce[j], sizeof(F));
@@ -156,9 +167,11 @@ static int cmpDouble(const void* a, const void* b) {
 // clear: per-segment clearance [m] and the interference flag, or NULL without a cockpit mesh.
 static void writeRow(FILE* f, const aswFrame* fr, aswSide side, int loads, const double* clear,
                      int hit) {
-  fprintf(f, "%.6f,%.9g,%.9g,%s,%d,%u,%d,%.12g", fr->t, aswu_toDeg(fr->theta), aswu_toDeg(fr->dtheta),
-          asw_frameStatusName(fr->status), (int)fr->status, fr->flags, fr->iterations, fr->H);
-  for (int i = 0; i < ASW_NANGLE; i++) fprintf(f, ",%.9g", aswu_toDeg(fr->alpha[i]));
+  fprintf(f, "%.6f,%.9g,%.9g,%s,%d,%u,%d,%.12g", fr->t, aswu_toDeg(fr->theta),
+          aswu_toDeg(fr->dtheta), asw_frameStatusName(fr->status), (int)fr->status, fr->flags,
+          fr->iterations, fr->H);
+  for (int i = 0; i < ASW_NANGLE; i++)
+    fprintf(f, ",%.9g", aswu_toDeg(fr->alpha[i]));
   fprintf(f, ",%.3e,%.3e", fr->grip_residual, fr->stationarity);
   for (int k = 0; k < ASW_NBODY; k++) {
     // Cockpit frame: the arm frame mirrored back for a left arm.
@@ -176,8 +189,8 @@ static void writeRow(FILE* f, const aswFrame* fr, aswSide side, int loads, const
       w[2] = -w[2];
     }
     asw_quatFromRotation(q, R);
-    fprintf(f, ",%.6f,%.6f,%.6f,%.9f,%.9f,%.9f,%.9f", aswu_toMm(p[0]), aswu_toMm(p[1]), aswu_toMm(p[2]), q[0],
-            q[1], q[2], q[3]);
+    fprintf(f, ",%.6f,%.6f,%.6f,%.9f,%.9f,%.9f,%.9f", aswu_toMm(p[0]), aswu_toMm(p[1]),
+            aswu_toMm(p[2]), q[0], q[1], q[2], q[3]);
     fprintf(f, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", aswu_toMm(v[0]), aswu_toMm(v[1]), aswu_toMm(v[2]),
             aswu_toDeg(w[0]), aswu_toDeg(w[1]), aswu_toDeg(w[2]));
   }
@@ -207,7 +220,8 @@ static int writeFrame(void* user, int i, const aswFrame* fr, const double* clear
   RowWriter* w = user;
   double nan[ASWG_NSEGMENT];
   if (!clear && w->nan_clear) {
-    for (int k = 0; k < ASWG_NSEGMENT; k++) nan[k] = (double)NAN;
+    for (int k = 0; k < ASWG_NSEGMENT; k++)
+      nan[k] = (double)NAN;
     clear = nan;
   }
   writeRow(w->f, fr, w->side, w->loads, clear, hit);
@@ -224,6 +238,7 @@ static int writeFrame(void* user, int i, const aswFrame* fr, const double* clear
 static int estimateOutput(const aswsCase* c, int loads, int clearance, double* bytes,
                           double* secs) {
   enum { kFrames = 20 };
+
   aswData* d = asw_makeData(c->model);
   char* buf = NULL;
   size_t len = 0;
@@ -277,10 +292,11 @@ static int checkEstimate(const CaseArgs* a, const aswsCase* c, int loads, int cl
   char b[32];
   fmtBytes(b, sizeof(b), bytes);
   if (bytes > (double)CASE_MAX_BYTES && !a->yes) {
-    cli_error("case: %d frames (%g s at %g Hz) would write about %s of CSV and take about %.0f s;"
-              " the limit is 1 GiB: use a lower --rate or a shorter turn, or --yes to write it "
-              "anyway",
-              c->nframes, c->profile->duration, c->rate, b, secs);
+    cli_error(
+        "case: %d frames (%g s at %g Hz) would write about %s of CSV and take about %.0f s;"
+        " the limit is 1 GiB: use a lower --rate or a shorter turn, or --yes to write it "
+        "anyway",
+        c->nframes, c->profile->duration, c->rate, b, secs);
     return CLI_EXIT_USAGE;
   }
   if (bytes > 100e6 || secs > 60) {
@@ -293,8 +309,8 @@ static int checkEstimate(const CaseArgs* a, const aswsCase* c, int loads, int cl
 //------------------------------------------------------------------------------------------------
 // The summary (stdout, or stderr when the CSV goes to stdout)
 
-static void printSummary(FILE* info, const CaseArgs* a, const CliCase* k,
-                         const aswsCaseResult* r, double capmed, int ncaps) {
+static void printSummary(FILE* info, const CaseArgs* a, const CliCase* k, const aswsCaseResult* r,
+                         double capmed, int ncaps) {
   const aswsCase* c = &k->c;
   const aswModel* model = c->model;
   const char* subject = k->subject;
@@ -336,7 +352,8 @@ static void printSummary(FILE* info, const CaseArgs* a, const CliCase* k,
     }
   }
   if (k->clearance) cli_caseClearanceSummary(info, k, r);
-  if (r->flags & ASW_WARN_BRANCH_JUMP) fprintf(info, "  warning: the posture jumped between branches\n");
+  if (r->flags & ASW_WARN_BRANCH_JUMP)
+    fprintf(info, "  warning: the posture jumped between branches\n");
   if (r->flags & ASW_WARN_NEAR_SINGULAR) fprintf(info, "  warning: alpha3 near +-90 deg\n");
   if (a->out) fprintf(info, "  wrote %s\n", a->out);
 }
@@ -351,7 +368,9 @@ static int replayOpen(aswsReplay* rp, CliCase* k, const CaseArgs* a) {
   const aswStatus st = asws_replayOpen(rp, a->run, a->index, cli_modelDir(), &err);
   if (st != ASW_OK) {
     cli_error("case: %s", err.msg);
-    return st == ASW_ERR_IO ? CLI_EXIT_IO : st == ASW_ERR_NOMEM ? CLI_EXIT_INTERNAL : CLI_EXIT_USAGE;
+    return st == ASW_ERR_IO      ? CLI_EXIT_IO
+           : st == ASW_ERR_NOMEM ? CLI_EXIT_INTERNAL
+                                 : CLI_EXIT_USAGE;
   }
   k->c = rp->c;
   snprintf(k->subject, sizeof(k->subject), "%s", rp->s.subjects[rp->subject].name);
@@ -380,14 +399,16 @@ static int replayVerify(aswsReplay* rp, FILE* info) {
   const aswsOutput* outs;
   const int nout = asws_outputs(&rp->s, &outs);
   if (n == 0) {
-    fprintf(info, "  replay: case %lld of %s equals its stored record bit for bit (%d datasets, %s)\n",
+    fprintf(info,
+            "  replay: case %lld of %s equals its stored record bit for bit (%d datasets, %s)\n",
             (long long)rp->idx, rp->shard, nout, asws_caseStatusName(rp->status));
     return CLI_EXIT_OK;
   }
-  cli_error("case: replay of case %lld differs from its stored record (%s) in %d of %d "
-            "datasets (%s), by up to %.3g relative: the run was made by another build or "
-            "another version of its inputs (armsweep info shows which)",
-            (long long)rp->idx, rp->shard, n, nout, diff, rel);
+  cli_error(
+      "case: replay of case %lld differs from its stored record (%s) in %d of %d "
+      "datasets (%s), by up to %.3g relative: the run was made by another build or "
+      "another version of its inputs (armsweep info shows which)",
+      (long long)rp->idx, rp->shard, n, nout, diff, rel);
   return CLI_EXIT_FAILED;
 }
 
@@ -452,8 +473,8 @@ int cmd_case(int argc, char** argv) {
   double capmed = NAN;
   if (w.caps && w.ncaps > 0) {
     qsort(w.caps, (size_t)w.ncaps, sizeof(double), cmpDouble);
-    capmed = w.ncaps % 2 ? w.caps[w.ncaps / 2]
-                         : 0.5 * (w.caps[w.ncaps / 2 - 1] + w.caps[w.ncaps / 2]);
+    capmed =
+        w.ncaps % 2 ? w.caps[w.ncaps / 2] : 0.5 * (w.caps[w.ncaps / 2 - 1] + w.caps[w.ncaps / 2]);
   }
   free(w.caps);
   int rc = CLI_EXIT_OK;

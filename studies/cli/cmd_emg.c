@@ -10,10 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "study.h"
-#include "emg.h"
 #include "armsweep_io.h"
+#include "cli.h"
+#include "emg.h"
+#include "study.h"
 
 const char cmd_emg_usage[] =
     "usage: armsweep emg --emg FILE [--emg FILE ...]\n"
@@ -221,7 +221,9 @@ static int parseArgs(int argc, char** argv, EmgArgs* a) {
       case 'l':
         if (cli_parseNum(optarg, "--max-lag", &a->o.max_lag)) return -1;
         break;
-      case 'R': a->run = optarg; break;
+      case 'R':
+        a->run = optarg;
+        break;
       case 'C':
         if (cli_parseCount(optarg, "--case", 0, 2147483647L, &a->index)) return -1;
         a->have_index = 1;
@@ -245,8 +247,9 @@ static int parseArgs(int argc, char** argv, EmgArgs* a) {
     return cli_error("emg: --run OUT and --case N go together (see 'armsweep help emg')"), -1;
   }
   if ((a->pred != NULL) + a->case_given + (a->run != NULL) > 1) {
-    return cli_error("emg: the prediction is one of --pred CASE.csv, --run OUT --case N or the "
-                     "case of the case options"),
+    return cli_error(
+               "emg: the prediction is one of --pred CASE.csv, --run OUT --case N or the "
+               "case of the case options"),
            -1;
   }
   if (!a->pred && !a->run && cli_caseCheck(&a->co, "emg")) return -1;
@@ -374,7 +377,8 @@ static int collectFrame(void* user, int i, const aswFrame* fr, const double* cle
   p->t[i] = fr->t;
   p->theta[i] = fr->theta;
   const int solved = fr->status <= ASW_FRAME_OVER_CAPACITY && fr->nmus > 0;
-  for (int k = 0; k < p->nmus; k++) p->act[(size_t)k * p->n + (size_t)i] = solved ? fr->act[k] : (double)NAN;
+  for (int k = 0; k < p->nmus; k++)
+    p->act[(size_t)k * p->n + (size_t)i] = solved ? fr->act[k] : (double)NAN;
   return 0;
 }
 
@@ -405,8 +409,9 @@ static int solveCasePred(const EmgArgs* a, CliCase* k, aswsReplay* rp, CasePred*
   const aswsCase* c = &k->c;
   const aswModel* model = c->model;
   if (!c->solve_loads || model->nmus == 0 || model->nmus > ASWS_EMG_MAXMUS) {
-    cli_error("emg: the case has no activations to compare (--no-loads, or a model without "
-              "muscles)");
+    cli_error(
+        "emg: the case has no activations to compare (--no-loads, or a model without "
+        "muscles)");
     return CLI_EXIT_USAGE;
   }
   p->n = (size_t)c->nframes;
@@ -422,8 +427,8 @@ static int solveCasePred(const EmgArgs* a, CliCase* k, aswsReplay* rp, CasePred*
                      : ASW_ERR_NOMEM;
   asw_freeData(d);
   if (st != ASW_OK) {
-    cli_error("emg: the case could not be solved: %s", st == ASW_ERR_NOMEM ? "out of memory"
-                                                                            : err.msg);
+    cli_error("emg: the case could not be solved: %s",
+              st == ASW_ERR_NOMEM ? "out of memory" : err.msg);
     return CLI_EXIT_INTERNAL;
   }
   memset(pred, 0, sizeof(*pred));

@@ -16,9 +16,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
 #include "armsweep_io.h"
 #include "armsweep_units.h"
+#include "cli.h"
 
 const char cmd_muscles_usage[] =
     "usage: armsweep muscles --joint JOINT [--from DEG] [--to DEG] [--step DEG]\n"
@@ -79,7 +79,9 @@ static int parseArgs(int argc, char** argv, MusArgs* a) {
           return -1;
         }
         break;
-      case 'o': a->out = optarg; break;
+      case 'o':
+        a->out = optarg;
+        break;
       default:
         return cli_badOption("muscles", argv);
     }
@@ -105,8 +107,10 @@ int cmd_muscles(int argc, char** argv) {
   FILE* out = sr.out;
 
   fprintf(out, "%s", cli_anatColumns[a.joint]);
-  for (int i = 0; i < model->nmus; i++) cli_csvColumn(out, "lnorm_", model->mus[i].name, "");
-  for (int i = 0; i < model->nmus; i++) cli_csvColumn(out, "arm_", model->mus[i].name, "_mm");
+  for (int i = 0; i < model->nmus; i++)
+    cli_csvColumn(out, "lnorm_", model->mus[i].name, "");
+  for (int i = 0; i < model->nmus; i++)
+    cli_csvColumn(out, "arm_", model->mus[i].name, "_mm");
   fputc('\n', out);
   double len[ASW_MAXMUS], arm[ASW_MAXMUS * ASW_NDOF];
   for (long r = 0; r < sr.nrow; r++) {
@@ -116,11 +120,13 @@ int cmd_muscles(int argc, char** argv) {
     asw_poseFromAnatomical(&p, dxdu, u);
     asw_muscleGeometry(model, &p, len, arm);
     fprintf(out, "%.10g", deg[a.joint] + 0.0);
-    for (int i = 0; i < model->nmus; i++) fprintf(out, ",%.9f", len[i] / model->mus[i].l0);
+    for (int i = 0; i < model->nmus; i++)
+      fprintf(out, ",%.9f", len[i] / model->mus[i].l0);
     for (int i = 0; i < model->nmus; i++) {
       // The arm about the swept angle: r_u = sum_j r_j dx_j/du (0.0 + : no "-0").
       double ru = 0.0;
-      for (int j = 0; j < ASW_NDOF; j++) ru += arm[i * ASW_NDOF + j] * dxdu[a.joint][j];
+      for (int j = 0; j < ASW_NDOF; j++)
+        ru += arm[i * ASW_NDOF + j] * dxdu[a.joint][j];
       fprintf(out, ",%.4f", 0.0 + aswu_toMm(ru));
     }
     fputc('\n', out);

@@ -9,10 +9,10 @@
 #include <string.h>
 #include <strings.h>
 
+#include "armsweep_units.h"
 #include "aswg.h"
 #include "cli.h"
 #include "reach.h"
-#include "armsweep_units.h"
 
 const char cmd_reach_usage[] =
     "usage: armsweep reach [OPTIONS] [-o ENVELOPE.off|.ply]\n"
@@ -101,12 +101,14 @@ static int hasExtension(const char* path, const char* ext) {
 }
 
 static int parseArgs(int argc, char** argv, ReachArgs* a) {
-  static const struct option opts[] = {
-      CLI_MODEL_OPTIONS,
-      CLI_SIDE_OPTION,
-      {"limit", required_argument, 0, 'L'},  {"samples", required_argument, 0, 'n'},
-      {"kind", required_argument, 0, 'k'},   {"alpha", required_argument, 0, 'a'},
-      {"output", required_argument, 0, 'o'}, {0, 0, 0, 0}};
+  static const struct option opts[] = {CLI_MODEL_OPTIONS,
+                                       CLI_SIDE_OPTION,
+                                       {"limit", required_argument, 0, 'L'},
+                                       {"samples", required_argument, 0, 'n'},
+                                       {"kind", required_argument, 0, 'k'},
+                                       {"alpha", required_argument, 0, 'a'},
+                                       {"output", required_argument, 0, 'o'},
+                                       {0, 0, 0, 0}};
   static const char* const kKinds[] = {"alpha", "hull", NULL};
   memset(a, 0, sizeof(*a));
   a->samples = ASWG_REACH_DEFAULT_SAMPLES;
@@ -134,7 +136,8 @@ static int parseArgs(int argc, char** argv, ReachArgs* a) {
         break;
       case 'n': {
         long n;
-        if (cli_parseCount(optarg, "--samples", ASWG_REACH_MIN_SAMPLES, ASWG_REACH_MAX_SAMPLES, &n)) {
+        if (cli_parseCount(optarg, "--samples", ASWG_REACH_MIN_SAMPLES, ASWG_REACH_MAX_SAMPLES,
+                           &n)) {
           return -1;
         }
         a->samples = n;
@@ -231,8 +234,9 @@ int cmd_reach(int argc, char** argv) {
       printf("  envelope: convex hull, %zu faces\n", aswg_envelopeFaceCount(env));
     }
     printf("  volume: %.2f L = %.6f m^3\n", aswu_toL(vol), vol);
-    printf("  bounds [mm]: x %.1f..%.1f, y %.1f..%.1f, z %.1f..%.1f (cockpit frame)\n", aswu_toMm(lo[0]),
-           aswu_toMm(hi[0]), aswu_toMm(lo[1]), aswu_toMm(hi[1]), aswu_toMm(lo[2]), aswu_toMm(hi[2]));
+    printf("  bounds [mm]: x %.1f..%.1f, y %.1f..%.1f, z %.1f..%.1f (cockpit frame)\n",
+           aswu_toMm(lo[0]), aswu_toMm(hi[0]), aswu_toMm(lo[1]), aswu_toMm(hi[1]), aswu_toMm(lo[2]),
+           aswu_toMm(hi[2]));
     if (a.out) printf("  wrote %s (millimetres)\n", a.out);
   }
   aswg_envelopeFree(env);

@@ -3,14 +3,14 @@
 // Both read a results file only (reports/): a run directory's results.h5, or a packed file.
 #include <errno.h>
 #include <stdio.h>
-#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "armsweep_io.h"
 #include "cli.h"
 #include "rank.h"
 #include "report.h"
-#include "armsweep_io.h"
 #include "screen.h"
 #include "verify.h"
 
@@ -114,8 +114,9 @@ static int openRun(const char* cmd, aswrResults* r, const char* dir, int partial
     } else if (!rc.running && strcmp(r->state, "running") == 0) {
       // results.h5 is written "running" when a session starts; one that still says so with no
       // armsweep holding the run's lock was stopped without its final records (killed).
-      snprintf(r->state, sizeof(r->state), "stopped before its end (killed: no armsweep runs it "
-                                           "and its last session left no final record)");
+      snprintf(r->state, sizeof(r->state),
+               "stopped before its end (killed: no armsweep runs it "
+               "and its last session left no final record)");
     }
   }
   free(ix);
@@ -177,13 +178,15 @@ static int openResults(const char* cmd, aswrResults* r, const char* path, int pa
     return rc == ASWR_EIO ? CLI_EXIT_IO : CLI_EXIT_USAGE;
   }
   int64_t notrun = 0;
-  for (int64_t c = 0; c < r->n; c++) notrun += r->status[c] == ASWR_ST_NOT_RUN;
+  for (int64_t c = 0; c < r->n; c++)
+    notrun += r->status[c] == ASWR_ST_NOT_RUN;
   const char* st = r->state[0] ? r->state : "not recorded";
   if (notrun == 0) return CLI_EXIT_OK;
   if (!partial) {
-    cli_error("%s: '%s': the results are incomplete: %lld of %lld cases not run (state %s); "
-              "read them anyway with --partial",
-              cmd, path, (long long)notrun, (long long)r->n, st);
+    cli_error(
+        "%s: '%s': the results are incomplete: %lld of %lld cases not run (state %s); "
+        "read them anyway with --partial",
+        cmd, path, (long long)notrun, (long long)r->n, st);
     aswr_close(r);
     return CLI_EXIT_IO;
   }

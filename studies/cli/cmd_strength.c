@@ -13,8 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
 #include "armsweep_io.h"
+#include "cli.h"
 
 const char cmd_strength_usage[] =
     "usage: armsweep strength --action ACTION [--sweep KEY] [--from DEG] [--to DEG]\n"
@@ -77,9 +77,10 @@ static int parseBalance(const char* s, unsigned* mask) {
       if (strlen(kBalanceNames[j]) == n && strncmp(kBalanceNames[j], p, n) == 0) k = j;
     }
     if (k < 0) {
-      cli_error("--balance: unknown joint '%.*s' (joints: shoulder, elbow, forearm, wrist; or "
-                "none, all)",
-                (int)n, p);
+      cli_error(
+          "--balance: unknown joint '%.*s' (joints: shoulder, elbow, forearm, wrist; or "
+          "none, all)",
+          (int)n, p);
       return -1;
     }
     *mask |= 1u << k;
@@ -104,12 +105,13 @@ static void listActions(char* buf, size_t cap) {
 }
 
 static int parseArgs(int argc, char** argv, StrArgs* a) {
-  static const struct option opts[] = {
-      CLI_MODEL_OPTIONS,
-      CLI_SWEEP_OPTIONS,
-      {"action", required_argument, 0, 'a'},  {"sweep", required_argument, 0, 'w'},
-      {"balance", required_argument, 0, 'b'}, {"output", required_argument, 0, 'o'},
-      {0, 0, 0, 0}};
+  static const struct option opts[] = {CLI_MODEL_OPTIONS,
+                                       CLI_SWEEP_OPTIONS,
+                                       {"action", required_argument, 0, 'a'},
+                                       {"sweep", required_argument, 0, 'w'},
+                                       {"balance", required_argument, 0, 'b'},
+                                       {"output", required_argument, 0, 'o'},
+                                       {0, 0, 0, 0}};
   memset(a, 0, sizeof(*a));
   a->action = -1;
   a->sweep = -1;
@@ -143,7 +145,9 @@ static int parseArgs(int argc, char** argv, StrArgs* a) {
       case 'b':
         if (parseBalance(optarg, &a->balance)) return -1;
         break;
-      case 'o': a->out = optarg; break;
+      case 'o':
+        a->out = optarg;
+        break;
       default:
         return cli_badOption("strength", argv);
     }
@@ -172,8 +176,10 @@ int cmd_strength(int argc, char** argv) {
   FILE* out = sr.out;
   const int n = model->nmus;
   fprintf(out, "%s,torque_Nm,passive_Nm,status,limiting", cli_anatColumns[a.sweep]);
-  for (int i = 0; i < n; i++) cli_csvColumn(out, "act_", model->mus[i].name, "");
-  for (int i = 0; i < n; i++) cli_csvColumn(out, "moment_", model->mus[i].name, "_Nm");
+  for (int i = 0; i < n; i++)
+    cli_csvColumn(out, "act_", model->mus[i].name, "");
+  for (int i = 0; i < n; i++)
+    cli_csvColumn(out, "moment_", model->mus[i].name, "_Nm");
   fputc('\n', out);
 
   double best = -HUGE_VAL, best_at = 0;
@@ -203,8 +209,10 @@ int cmd_strength(int argc, char** argv) {
     }
     aswio_csvField(field, sizeof(field), lim);
     fputs(field, out);
-    for (int i = 0; i < n; i++) fprintf(out, ",%.6f", st.act[i] + 0.0);
-    for (int i = 0; i < n; i++) fprintf(out, ",%.6f", st.moment[i] + 0.0);
+    for (int i = 0; i < n; i++)
+      fprintf(out, ",%.6f", st.act[i] + 0.0);
+    for (int i = 0; i < n; i++)
+      fprintf(out, ",%.6f", st.moment[i] + 0.0);
     fputc('\n', out);
     if (st.status == 0 && st.torque > best) {
       best = st.torque;
@@ -219,7 +227,8 @@ int cmd_strength(int argc, char** argv) {
   if (rc == CLI_EXIT_OK) {
     fprintf(sum, "strength: %s%s%smodel '%s', %s over %s %g..%g deg (%ld angles)\n",
             subject_name[0] ? "subject '" : "", subject_name, subject_name[0] ? "', " : "",
-            model->name, asw_actionName(a.action), cli_anatColumns[a.sweep], w->from, w->to, sr.nrow);
+            model->name, asw_actionName(a.action), cli_anatColumns[a.sweep], w->from, w->to,
+            sr.nrow);
     if (best > -HUGE_VAL) {
       fprintf(sum, "  largest %.2f N m at %g deg; limited by", best, best_at);
       for (int i = 0; i < n; i++) {
@@ -228,7 +237,8 @@ int cmd_strength(int argc, char** argv) {
       fputc('\n', sum);
     }
     if (infeasible) {
-      fprintf(sum, "  %ld angles where no activations in [0, 1] hold the balanced joints (torque 0)\n",
+      fprintf(sum,
+              "  %ld angles where no activations in [0, 1] hold the balanced joints (torque 0)\n",
               infeasible);
     }
     if (a.out) fprintf(sum, "  wrote %s\n", a.out);

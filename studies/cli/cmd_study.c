@@ -5,8 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
 #include "armsweep_io.h"
+#include "cli.h"
 #include "study.h"
 
 const char cmd_check_usage[] =
@@ -67,9 +67,9 @@ const char cmd_pack_usage[] =
 
 static int loadError(const aswError* err) {
   fprintf(stderr, "%s\n", err->msg[0] ? err->msg : asw_strerror(err->code));
-  return err->code == ASW_ERR_IO ? CLI_EXIT_IO
+  return err->code == ASW_ERR_IO                                       ? CLI_EXIT_IO
          : err->code == ASW_ERR_NOMEM || err->code == ASW_ERR_INTERNAL ? CLI_EXIT_INTERNAL
-                                                                         : CLI_EXIT_USAGE;
+                                                                       : CLI_EXIT_USAGE;
 }
 
 static void printCase(const aswsStudy* s, int64_t i) {
@@ -103,10 +103,11 @@ static void printEstimate(const aswsStudy* s, int threads) {
   if (asws_checkLimits(s, &e, NULL, msg, sizeof(msg)) != 0) {
     printf("  armsweep run refuses it without --yes: %s\n", msg);
   } else {
-    printf("  within the limits of armsweep run (time %g h, disk %g GB; the free space is checked "
-           "where the run goes)\n",
-           s->limit_time_h > 0 ? s->limit_time_h : ASWS_DEFAULT_TIME_H,
-           s->limit_disk_gb > 0 ? s->limit_disk_gb : ASWS_DEFAULT_DISK_GB);
+    printf(
+        "  within the limits of armsweep run (time %g h, disk %g GB; the free space is checked "
+        "where the run goes)\n",
+        s->limit_time_h > 0 ? s->limit_time_h : ASWS_DEFAULT_TIME_H,
+        s->limit_disk_gb > 0 ? s->limit_disk_gb : ASWS_DEFAULT_DISK_GB);
   }
 }
 
@@ -175,7 +176,8 @@ int cmd_check(int argc, char** argv) {
   }
   printf("\n  sample:\n");
   int64_t shown = s.ncases < sample ? s.ncases : sample;
-  for (int64_t i = 0; i < shown; i++) printCase(&s, i);
+  for (int64_t i = 0; i < shown; i++)
+    printCase(&s, i);
   if (s.ncases > shown) {
     if (s.ncases > shown + 1) printf("  ...\n");
     printCase(&s, s.ncases - 1);
@@ -220,7 +222,9 @@ int cmd_run(int argc, char** argv) {
   double v;
   while ((ch = getopt_long(argc, argv, "o:j:", opts, NULL)) != -1) {
     switch (ch) {
-      case 'o': o.out_dir = optarg; break;
+      case 'o':
+        o.out_dir = optarg;
+        break;
       case 'j':
         if (cli_parseNum(optarg, "-j", &v)) return CLI_EXIT_USAGE;
         if (v < 1 || v > 1024 || v != (int)v) {
@@ -229,8 +233,12 @@ int cmd_run(int argc, char** argv) {
         }
         o.threads = (int)v;
         break;
-      case 'r': resume = optarg; break;
-      case 'f': o.force = 1; break;
+      case 'r':
+        resume = optarg;
+        break;
+      case 'f':
+        o.force = 1;
+        break;
       case 'k':
         if (cli_parseNum(optarg, "--shard-cases", &v)) return CLI_EXIT_USAGE;
         if (v < 1 || v > 1e6 || v != (int)v) {
@@ -240,17 +248,22 @@ int cmd_run(int argc, char** argv) {
         o.shard_cases = (int)v;
         break;
       case 'p':
-        if (strcmp(optarg, "auto") == 0) o.progress = ASWS_PROGRESS_AUTO;
-        else if (strcmp(optarg, "bar") == 0) o.progress = ASWS_PROGRESS_BAR;
-        else if (strcmp(optarg, "plain") == 0) o.progress = ASWS_PROGRESS_PLAIN;
-        else if (strcmp(optarg, "none") == 0) o.progress = ASWS_PROGRESS_NONE;
+        if (strcmp(optarg, "auto") == 0)
+          o.progress = ASWS_PROGRESS_AUTO;
+        else if (strcmp(optarg, "bar") == 0)
+          o.progress = ASWS_PROGRESS_BAR;
+        else if (strcmp(optarg, "plain") == 0)
+          o.progress = ASWS_PROGRESS_PLAIN;
+        else if (strcmp(optarg, "none") == 0)
+          o.progress = ASWS_PROGRESS_NONE;
         else {
           cli_error("--progress: expected auto, bar, plain or none, got '%s'", optarg);
           return CLI_EXIT_USAGE;
         }
         break;
       case 'i':
-        if (cli_parseNum(optarg, "--progress-interval", &o.progress_interval)) return CLI_EXIT_USAGE;
+        if (cli_parseNum(optarg, "--progress-interval", &o.progress_interval))
+          return CLI_EXIT_USAGE;
         break;
       case 'l':
         if (cli_parseNum(optarg, "--limit", &v)) return CLI_EXIT_USAGE;
@@ -260,8 +273,12 @@ int cmd_run(int argc, char** argv) {
         }
         o.case_limit = (int64_t)v;
         break;
-      case 'q': o.progress = ASWS_PROGRESS_NONE; break;
-      case 'y': o.yes = 1; break;
+      case 'q':
+        o.progress = ASWS_PROGRESS_NONE;
+        break;
+      case 'y':
+        o.yes = 1;
+        break;
       default:
         cli_error("run: unknown or incomplete option '%s' (see 'armsweep help run')",
                   argv[optind - 1]);
@@ -305,7 +322,8 @@ int cmd_run(int argc, char** argv) {
   } else if (rc == CLI_EXIT_OK || rc == CLI_EXIT_FAILED) {
     if (rep.done == rep.ncases) {
       fprintf(stderr, "complete: %lld cases", (long long)rep.ncases);
-      if (rep.failed) fprintf(stderr, " (%lld could not be solved: see /cases/status)", (long long)rep.failed);
+      if (rep.failed)
+        fprintf(stderr, " (%lld could not be solved: see /cases/status)", (long long)rep.failed);
       fprintf(stderr, "; results in %s/results.h5\n", o.out_dir);
     } else {
       fprintf(stderr, "stopped at the limit: %lld/%lld cases done\n", (long long)rep.done,

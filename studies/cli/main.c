@@ -8,8 +8,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli.h"
 #include "armsweep_io.h"
+#include "cli.h"
 #include "study.h"
 
 static const char main_usage[] =
@@ -51,7 +51,8 @@ static const CliCommand commands[] = {
 static const int ncommands = (int)(sizeof(commands) / sizeof(commands[0]));
 
 static void printCommands(FILE* out) {
-  for (int i = 0; i < ncommands; i++) fprintf(out, "  %-10s %s\n", commands[i].name, commands[i].summary);
+  for (int i = 0; i < ncommands; i++)
+    fprintf(out, "  %-10s %s\n", commands[i].name, commands[i].summary);
   fprintf(out,
           "\nRun 'armsweep help COMMAND' for the options of a command.\n"
           "Exit codes: 0 done, 1 bad usage or input, 2 file error, 3 done with unsolved frames,\n"
@@ -95,8 +96,7 @@ int main(int argc, char** argv) {
     return CLI_EXIT_OK;
   }
   if (strcmp(argv[1], "--version") == 0) {
-    printf("armsweep %s (git %s, arithmetic %s)\n", asw_version(), asw_gitrev(),
-           asw_buildArith());
+    printf("armsweep %s (git %s, arithmetic %s)\n", asw_version(), asw_gitrev(), asw_buildArith());
     return CLI_EXIT_OK;
   }
   const CliCommand* c = findCommand(argv[1]);

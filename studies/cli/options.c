@@ -22,8 +22,8 @@ int cli_parseChoice(const char* arg, const char* field, const char* const* names
 }
 
 int cli_badOption(const char* cmd, char** argv) {
-  cli_error("%s: unknown or incomplete option '%s' (see 'armsweep help %s')", cmd,
-            argv[optind - 1], cmd);
+  cli_error("%s: unknown or incomplete option '%s' (see 'armsweep help %s')", cmd, argv[optind - 1],
+            cmd);
   return -1;
 }
 
@@ -96,9 +96,10 @@ int cli_subjectCheck(const CliSubject* s, const char* cmd) {
     return -1;
   }
   if (s->subject && (s->model || s->stature > 0)) {
-    cli_error("%s: --subject gives the model and the body size; do not combine it with "
-              "--model, --stature or --mass",
-              cmd);
+    cli_error(
+        "%s: --subject gives the model and the body size; do not combine it with "
+        "--model, --stature or --mass",
+        cmd);
     return -1;
   }
   return 0;
@@ -140,8 +141,8 @@ int cli_sweepOpen(CliSweepRun* r, const CliSubject* subj, const char* default_mo
     rc = CLI_EXIT_USAGE;
   }
   if (rc == CLI_EXIT_OK) {
-    r->nrow = cli_anatSweep(r->model, angle, &w->from, &w->to, w->have_from, w->have_to, w->step,
-                            cmd);
+    r->nrow =
+        cli_anatSweep(r->model, angle, &w->from, &w->to, w->have_from, w->have_to, w->step, cmd);
     if (r->nrow < 0) rc = CLI_EXIT_USAGE;
   }
   if (rc == CLI_EXIT_OK) {

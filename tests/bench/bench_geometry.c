@@ -33,6 +33,7 @@ static void buildTimes(const char* label, const aswModel* m) {
     int kind;
     double alpha;
   } kKinds[2] = {{ASWG_HULL, 0}, {ASWG_ALPHA, ASWG_REACH_DEFAULT_ALPHA}};
+
   const size_t n = ASWG_REACH_DEFAULT_SAMPLES;
   double ts[REPS], tk[2][REPS], vol[2] = {0, 0};
   double* pts = malloc(sizeof(double) * 3 * n);
@@ -85,7 +86,9 @@ static void csvProfileTimes(void) {
     }
     p.duration = 8;
     p.smooth = 2.5 * 8.0 / (n - 1);
+
     enum { NF = 801, REPS = 11 };
+
     double t[REPS], sink = 0;
     for (int r = 0; r < REPS; r++) {
       double t0 = bench_now();
@@ -107,12 +110,12 @@ static void csvProfileTimes(void) {
 typedef struct {
   const aswModel* m;
   const aswgArmShape* shape;
-  const aswBodies* bodies;        // per frame
-  const double* knob;             // per frame (x 3)
-  const aswgEnvelope* env[2];     // hull, alpha shape
-  const aswgClearance* fixed;     // the fixed parts of the cockpit (no rim)
-  const aswgClearance* meshed;    // the fixed parts and the rim as a mesh
-  const aswgTorus* torus;         // the exact rim
+  const aswBodies* bodies;      // per frame
+  const double* knob;           // per frame (x 3)
+  const aswgEnvelope* env[2];   // hull, alpha shape
+  const aswgClearance* fixed;   // the fixed parts of the cockpit (no rim)
+  const aswgClearance* meshed;  // the fixed parts and the rim as a mesh
+  const aswgTorus* torus;       // the exact rim
   int nframe, reps;
 } Queries;
 
@@ -256,6 +259,7 @@ void bench_geometry(void) {
   // Per-case set-up of the rim: the torus, or a mesh and its search structure.
   {
     enum { NS = 20 };
+
     double ts[NS], tm[NS];
     for (int k = 0; k < NS; k++) {
       aswgTorus tt;

@@ -30,12 +30,14 @@ static const struct {
                 {"qp", bench_qp},
                 {"geometry", bench_geometry},
                 {"studies", bench_studies}};
+
 enum { NBENCH = sizeof(kBenches) / sizeof(kBenches[0]) };
 
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; i++) {
     int ok = 0;
-    for (int k = 0; k < NBENCH; k++) ok |= !strcmp(argv[i], kBenches[k].name);
+    for (int k = 0; k < NBENCH; k++)
+      ok |= !strcmp(argv[i], kBenches[k].name);
     if (!ok) {
       fprintf(stderr, "bench: unknown benchmark '%s' (posture, pipeline, qp, geometry, studies)\n",
               argv[i]);

@@ -30,7 +30,9 @@ static void run(const char* model, double torque) {
   bench_defaultTurn(&tn, torque);
   aswData* d = asw_makeData(&m);
   if (!d) return;
+
   enum { NF = 801, REPS = 10 };
+
   const int n = (NF - 1) * REPS;
   double* tp = malloc(sizeof(double) * (size_t)n * 4);
   if (!tp) {
@@ -65,9 +67,10 @@ static void run(const char* model, double torque) {
       k++;
     }
   }
-  printf("Whole pipeline per frame, default turn (801 frames x %d), %s, %.1f N m torque,\n"
-         "one core, warm; over capacity on %.0f%% of the frames:\n",
-         REPS, model, torque, 100.0 * over / k);
+  printf(
+      "Whole pipeline per frame, default turn (801 frames x %d), %s, %.1f N m torque,\n"
+      "one core, warm; over capacity on %.0f%% of the frames:\n",
+      REPS, model, torque, 100.0 * over / k);
   report("posture + velocities (asw_solveFrame)", tp, k);
   report("loads: dynamics, QP, demand, capacity, reactions", tl, k);
   report("loads without capacity and reactions", tlite, k);

@@ -140,12 +140,14 @@ static double median3(double a, double b, double c) {
 
 void bench_studies(void) {
   enum { REPS = 3 };
+
   char study[1024];
   fixture_path(study, sizeof(study), "studies/overnight.yaml");
   const long n = 3000;
-  printf("\n== study runner: the first %ld cases of studies/overnight.yaml (101 frames each);\n"
-         "   -j1 and -j2 interleaved %d times, medians (single runs vary by 10-20 %% here)\n",
-         n, REPS);
+  printf(
+      "\n== study runner: the first %ld cases of studies/overnight.yaml (101 frames each);\n"
+      "   -j1 and -j2 interleaved %d times, medians (single runs vary by 10-20 %% here)\n",
+      n, REPS);
   // The whole-run figures include fixed, serial costs (loading, the manifest, building the
   // results index over all of the study's 1240 shards) that an overnight run pays once; the
   // cases themselves are what scales. The fixed part is measured with 2-case runs and taken out.
@@ -174,10 +176,11 @@ void bench_studies(void) {
   for (int t = 0; t < 2; t++) {
     med[t] = median3(comp[t][0], comp[t][1], comp[t][2]);
     const double rt = median3(rate[t][0], rate[t][1], rate[t][2]);
-    printf("  -j%d: %6.1f cases/s %8.0f frames/s (whole runs)  writer busy %.2f%% of wall (CPU "
-           "%.2f%%)  peak %.0f MB\n",
-           t + 1, rt, rt * r[t][0].frames / r[t][0].cases, median3(wr[t][0], wr[t][1], wr[t][2]),
-           median3(wc[t][0], wc[t][1], wc[t][2]), r[t][0].hwm_mb);
+    printf(
+        "  -j%d: %6.1f cases/s %8.0f frames/s (whole runs)  writer busy %.2f%% of wall (CPU "
+        "%.2f%%)  peak %.0f MB\n",
+        t + 1, rt, rt * r[t][0].frames / r[t][0].cases, median3(wr[t][0], wr[t][1], wr[t][2]),
+        median3(wc[t][0], wc[t][1], wc[t][2]), r[t][0].hwm_mb);
     printf("       case computation %.1f cases/s (runs: %.1f, %.1f, %.1f); fixed cost %.2f s\n",
            med[t], comp[t][0], comp[t][1], comp[t][2], median3(fx[t][0], fx[t][1], fx[t][2]));
   }
@@ -187,9 +190,10 @@ void bench_studies(void) {
   const double p2 = median3(plain[1][0], plain[1][1], plain[1][2]);
   printf("  scaling -j2 / -j1 of the case computation: %.2fx (target >= 1.9x on 2 cores)\n",
          med[1] / med[0]);
-  printf("  reference, a plain OpenMP loop over the first %ld cases (nothing stored): %.1f / %.1f "
-         "cases/s, scaling %.2fx; the runner's scaling relative to it: %.2f\n",
-         n / 2, p1, p2, p2 / p1, (med[1] / med[0]) / (p2 / p1));
+  printf(
+      "  reference, a plain OpenMP loop over the first %ld cases (nothing stored): %.1f / %.1f "
+      "cases/s, scaling %.2fx; the runner's scaling relative to it: %.2f\n",
+      n / 2, p1, p2, p2 / p1, (med[1] / med[0]) / (p2 / p1));
   printf("  peak memory against cases (-j2):");
   const long sizes[3] = {250, 750, 1500};
   for (int i = 0; i < 3; i++) {

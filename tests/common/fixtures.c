@@ -59,8 +59,7 @@ int fixture_corpus(const char* rel, int min, fixtureCorpusCheck check) {
   return nfiles;
 }
 
-void fixture_expectWhere(const char* where, const char* path, const char* want,
-                         const char* name) {
+void fixture_expectWhere(const char* where, const char* path, const char* want, const char* name) {
   int l, c;
   if (sscanf(want, ":%d:%d:", &l, &c) != 2) return;
   char w[1300];

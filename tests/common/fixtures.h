@@ -48,7 +48,6 @@ int fixture_corpus(const char* rel, int min, fixtureCorpusCheck check);
 
 // A message expected with a ":LINE:COL:" prefix: `where` must be exactly path:LINE:COL (name
 // labels the failure). Nothing to check for other messages.
-void fixture_expectWhere(const char* where, const char* path, const char* want,
-                         const char* name);
+void fixture_expectWhere(const char* where, const char* path, const char* want, const char* name);
 
 #endif

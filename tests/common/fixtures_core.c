@@ -1,11 +1,11 @@
 // fixtures_core.c: the fixtures that do not use Criterion (fixtures.h); the benchmark compiles
 // this file in (tests/bench/bench_common.c).
-#include "fixtures.h"
-
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "fixtures.h"
 
 static void set3(aswNum v[3], double x, double y, double z) {
   v[0] = x * 1e-3;
@@ -18,11 +18,12 @@ void fixture_paperKinematics(aswModel* m) {
   snprintf(m->name, sizeof(m->name), "paper-fixture");
   // Table 4: humerus, ulna, radius, hand (body order of the engine).
   const double mass[4] = {1.89, 0.752, 0.498, 0.81};
-  const double I[4][3] = {{1890, 14592, 14592}, {300, 4170, 4170}, {540, 3122, 3122},
-                          {2200, 3769, 3769}};
+  const double I[4][3] = {
+      {1890, 14592, 14592}, {300, 4170, 4170}, {540, 3122, 3122}, {2200, 3769, 3769}};
   for (int k = 0; k < 4; k++) {
     m->mass[k] = mass[k];
-    for (int i = 0; i < 3; i++) m->inertia[k][i] = I[k][i] * 1e-6;
+    for (int i = 0; i < 3; i++)
+      m->inertia[k][i] = I[k][i] * 1e-6;
   }
   // Table 3 (mm, CoM frames).
   set3(m->pO_h, -140, 0, 0);
@@ -72,17 +73,20 @@ void fixture_randomPose(aswPose* p, unsigned long long* s) {
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
       T[3 * i + j] = 0;
-      for (int k = 0; k < 3; k++) T[3 * i + j] += Ry[3 * i + k] * Rx[3 * k + j];
+      for (int k = 0; k < 3; k++)
+        T[3 * i + j] += Ry[3 * i + k] * Rx[3 * k + j];
     }
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
       Q[3 * i + j] = 0;
-      for (int k = 0; k < 3; k++) Q[3 * i + j] += T[3 * i + k] * Rz[3 * k + j];
+      for (int k = 0; k < 3; k++)
+        Q[3 * i + j] += T[3 * i + k] * Rz[3 * k + j];
     }
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) {
       p->Rh[3 * i + j] = 0;
-      for (int k = 0; k < 3; k++) p->Rh[3 * i + j] += Q[3 * i + k] * R0[3 * k + j];
+      for (int k = 0; k < 3; k++)
+        p->Rh[3 * i + j] += Q[3 * i + k] * R0[3 * k + j];
     }
   p->elbow = (-130 + 120 * fixture_rand(s)) * d;
   p->pronation = (-170 + 160 * fixture_rand(s)) * d;

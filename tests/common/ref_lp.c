@@ -69,7 +69,7 @@ static int glpkPolishBasis(double* x, glp_prob* lp, const double* A, const doubl
 // return code), -200 - (glp_get_status), -300 when no reference vertex could be computed.
 
 int ref_glpkLp(double* obj, double* x, const double* cost, const double* A, const double* b,
-                  const int* le, const double* l, const double* u, int m, int n) {
+               const int* le, const double* l, const double* u, int m, int n) {
   glp_term_out(GLP_OFF);
   glp_prob* lp = glp_create_prob();
   glp_set_obj_dir(lp, GLP_MIN);

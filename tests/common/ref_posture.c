@@ -149,8 +149,8 @@ struct RefProb_ {
 
 static RefProb refProb(const aswModel* m, const aswGrip* g, int nx, int neq, refEvalFn eval,
                        refOriginFn origin, refRecenterFn recenter) {
-  return (RefProb){.m = m, .g = g, .nx = nx, .neq = neq, .eval = eval, .origin = origin,
-                   .recenter = recenter};
+  return (RefProb){
+      .m = m, .g = g, .nx = nx, .neq = neq, .eval = eval, .origin = origin, .recenter = recenter};
 }
 
 static void refEval(RefProb* pr, const double* x) {

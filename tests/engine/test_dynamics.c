@@ -68,7 +68,8 @@ Test(dynamics, eq12_residual_default_turn, .timeout = 300) {
       cr_assert_eq(asw_solveLoads(&T.m, T.d, &T.lo, &T.c, &T.st, &g), ASW_OK);
       T.lo.reactions = 2;
       double sc = 1e-9;
-      for (int j = 0; j < ASW_NJOINT; j++) sc = fmax(sc, aswv_norm3(f.rforce[j]));
+      for (int j = 0; j < ASW_NJOINT; j++)
+        sc = fmax(sc, aswv_norm3(f.rforce[j]));
       for (int j = 0; j < ASW_NJOINT; j++) {
         for (int c = 0; c < 3; c++) {
           diff = fmax(diff, fabs(f.rforce[j][c] - g.rforce[j][c]) / sc);
@@ -81,9 +82,10 @@ Test(dynamics, eq12_residual_default_turn, .timeout = 300) {
       worst = fmax(worst, f.eq_residual);
       n++;
     }
-    cr_log_info("Eq. 12 residual (%s knob): max %.2e relative over %d frames; body-by-body "
-                "reactions: residual %.2e, max difference from the multipliers %.2e",
-                mode ? "torque" : "free", worst, n, worstFast, diff);
+    cr_log_info(
+        "Eq. 12 residual (%s knob): max %.2e relative over %d frames; body-by-body "
+        "reactions: residual %.2e, max difference from the multipliers %.2e",
+        mode ? "torque" : "free", worst, n, worstFast, diff);
     cr_assert_lt(worst, 1e-9);
     cr_assert_lt(worstFast, 1e-9);
     cr_assert_lt(diff, 1e-9);
@@ -103,15 +105,18 @@ static double glpkDemand(const double* W, const double* b, int n, int k) {
   glp_set_obj_dir(lp, GLP_MAX);
   glp_add_rows(lp, k);
   glp_add_cols(lp, n + 1);
-  for (int r = 1; r <= k; r++) glp_set_row_bnds(lp, r, GLP_FX, 0, 0);
-  for (int j = 1; j <= n; j++) glp_set_col_bnds(lp, j, GLP_DB, 0, 1);
+  for (int r = 1; r <= k; r++)
+    glp_set_row_bnds(lp, r, GLP_FX, 0, 0);
+  for (int j = 1; j <= n; j++)
+    glp_set_col_bnds(lp, j, GLP_DB, 0, 1);
   glp_set_col_bnds(lp, n + 1, GLP_LO, 0, 0);
   glp_set_obj_coef(lp, n + 1, 1);
   int ia[1 + 4 * (ASW_MAXMUS + 1)], ja[1 + 4 * (ASW_MAXMUS + 1)];
   double ar[1 + 4 * (ASW_MAXMUS + 1)];
   int ne = 0;
   for (int r = 0; r < k; r++) {
-    for (int j = 0; j < n; j++) ne++, ia[ne] = r + 1, ja[ne] = j + 1, ar[ne] = W[r * n + j];
+    for (int j = 0; j < n; j++)
+      ne++, ia[ne] = r + 1, ja[ne] = j + 1, ar[ne] = W[r * n + j];
     ne++, ia[ne] = r + 1, ja[ne] = n + 1, ar[ne] = -b[r];
   }
   double t = ref_glpkSimplex(lp, ne, ia, ja, ar);
@@ -155,9 +160,10 @@ Test(dynamics, posture_cache_gives_the_same_problem, .timeout = 120) {
     differ += !sameProblem(&P1, &P3);
     frames++;
   }
-  cr_log_info("posture cache: %d frames bitwise equal to the computed problem; %d of the "
-              "one-ulp moved poses give a different problem, all equal to their own computation",
-              frames, differ);
+  cr_log_info(
+      "posture cache: %d frames bitwise equal to the computed problem; %d of the "
+      "one-ulp moved poses give a different problem, all equal to their own computation",
+      frames, differ);
   cr_assert_gt(differ, frames / 2);
   asw_freeData(T.d);
 }
@@ -191,24 +197,30 @@ Test(dynamics, activation_qp_and_demand_on_turn, .timeout = 300) {
     double scale = 0;
     for (int r = 0; r < k; r++) {
       double s = -P.b[r];
-      for (int j = 0; j < n; j++) s += P.W[r * n + j] * a[j];
+      for (int j = 0; j < n; j++)
+        s += P.W[r * n + j] * a[j];
       scale = fmax(scale, fabs(P.b[r]));
       kkt = fmax(kkt, fabs(s) / fmax(scale, 1e-12));
     }
     for (int j = 0; j < n; j++) {
       double g = 0;
-      for (int r = 0; r < k; r++) g += P.W[r * n + j] * nu[r];
+      for (int r = 0; r < k; r++)
+        g += P.W[r * n + j] * nu[r];
       double clip = g < 0 ? 0 : (g > 1 ? 1 : g);
       kkt = fmax(kkt, fabs(a[j] - clip));
     }
     // The frame used the same solver: its activations are these.
-    for (int j = 0; j < n; j++) cr_assert_float_eq(f.act[j], a[j], 1e-9);
+    for (int j = 0; j < n; j++)
+      cr_assert_float_eq(f.act[j], a[j], 1e-9);
     double as[ASW_MAXMUS];
     cr_assert(slsqp(as, P.W, P.b, n, k), "SLSQP failed at frame %d", i);
-    for (int j = 0; j < n; j++) dslsqp = fmax(dslsqp, fabs(as[j] - a[j]));
+    for (int j = 0; j < n; j++)
+      dslsqp = fmax(dslsqp, fabs(as[j] - a[j]));
   }
-  cr_log_info("activation QP on %d frames (%d over capacity): KKT %.2e, |a - a_SLSQP| %.2e, "
-              "demand vs GLPK %.2e", nqp, nover, kkt, dslsqp, ddem);
+  cr_log_info(
+      "activation QP on %d frames (%d over capacity): KKT %.2e, |a - a_SLSQP| %.2e, "
+      "demand vs GLPK %.2e",
+      nqp, nover, kkt, dslsqp, ddem);
   cr_assert_gt(nqp, 100);
   cr_assert_lt(kkt, 1e-9);
   cr_assert_lt(dslsqp, 1e-7);
@@ -251,14 +263,16 @@ Test(dynamics, paper_scheme_on_turn, .timeout = 300) {
     }
     for (int r = 0; r < P.nrow; r++) {
       double s = -P.b[r];
-      for (int j = 0; j < P.n; j++) s += P.W[r * P.n + j] * f.act[j];
+      for (int j = 0; j < P.n; j++)
+        s += P.W[r * P.n + j] * f.act[j];
       resid = fmax(resid, fabs(s) / fmax(fabs(P.b[r]), 1e-9));
     }
     cr_assert_lt(f.eq_residual, 1e-9);
   }
-  cr_log_info("paper scheme: %d/%d frames converged, iterations mean %.1f max %d (%d frames needed "
-              "the eps/10 continuation), max |a - a_QP| %.3f, equilibrium residual %.1e",
-              conv, tried, conv ? (double)itsum / conv : 0, itmax, slow, dist, resid);
+  cr_log_info(
+      "paper scheme: %d/%d frames converged, iterations mean %.1f max %d (%d frames needed "
+      "the eps/10 continuation), max |a - a_QP| %.3f, equilibrium residual %.1e",
+      conv, tried, conv ? (double)itsum / conv : 0, itmax, slow, dist, resid);
   cr_assert_gt(tried, 300);
   cr_assert_eq(conv, tried);
   cr_assert_lt(resid, 1e-8);
@@ -283,7 +297,8 @@ Test(dynamics, whole_arm_static_balance) {
     aswv_mulMatVec3(pg, f.bodies.R[ASW_HAND], T.m.pP_p);
     aswv_add3(pP, pg, f.bodies.pos[ASW_HAND]);
     P = pP;
-    for (int c = 0; c < 3; c++) F[c] += f.rforce[ASW_JOINT_O][c] + f.rforce[ASW_JOINT_KNOB][c];
+    for (int c = 0; c < 3; c++)
+      F[c] += f.rforce[ASW_JOINT_O][c] + f.rforce[ASW_JOINT_KNOB][c];
     aswv_cross3(tmp, P, f.rforce[ASW_JOINT_KNOB]);
     for (int c = 0; c < 3; c++) {
       M[c] += f.rmoment[ASW_JOINT_O][c] + f.rmoment[ASW_JOINT_KNOB][c] + tmp[c];
@@ -316,8 +331,9 @@ Test(dynamics, whole_arm_static_balance) {
       aswv_add3(M, M, tmp);
       scale = fmax(scale, f.mforce[i]);
     }
-    cr_log_info("whole-arm balance at theta %.1f: |sum F| %.2e N, |sum M_O| %.2e N m (scale %.1f N)",
-                thetas[s], aswv_norm3(F), aswv_norm3(M), scale);
+    cr_log_info(
+        "whole-arm balance at theta %.1f: |sum F| %.2e N, |sum M_O| %.2e N m (scale %.1f N)",
+        thetas[s], aswv_norm3(F), aswv_norm3(M), scale);
     cr_assert_lt(aswv_norm3(F), 1e-9 * scale);
     cr_assert_lt(aswv_norm3(M), 1e-9 * scale);
     // A spherical joint transmits no moment.
@@ -344,7 +360,8 @@ Test(dynamics, power_balance_along_turn, .timeout = 300) {
         double wl[3];
         aswv_mulMatTVec3(wl, f.bodies.R[k], f.omega[k]);
         ke += 0.5 * T.m.mass[k] * aswv_dot3(f.vel[k], f.vel[k]);
-        for (int c = 0; c < 3; c++) ke += 0.5 * T.m.inertia[k][c] * wl[c] * wl[c];
+        for (int c = 0; c < 3; c++)
+          ke += 0.5 * T.m.inertia[k][c] * wl[c] * wl[c];
       }
       KE[s + 1] = ke;
       if (s == 0) fm = f;
@@ -352,7 +369,8 @@ Test(dynamics, power_balance_along_turn, .timeout = 300) {
     double dKE = (KE[2] - KE[0]) / (2 * dt);
     // Muscles: -F dl/dt. Gravity: m g . v. Knob: F . v_P + M . omega_hand.
     double Pm = 0, Pg = 0, Pk = 0;
-    for (int i = 0; i < T.m.nmus; i++) Pm -= fm.mforce[i] * fm.mvel[i];
+    for (int i = 0; i < T.m.nmus; i++)
+      Pm -= fm.mforce[i] * fm.mvel[i];
     for (int k = 0; k < ASW_NBODY; k++) {
       double w[3];
       aswv_scl3(w, T.m.gravity, T.m.mass[k]);
@@ -383,7 +401,8 @@ Test(dynamics, weakening_and_over_capacity, .timeout = 120) {
   for (int s = 0; s < 3; s++) {
     Turn T;
     turnInit(&T, ASW_KNOB_TORQUE, 0.1);
-    for (int i = 0; i < T.m.nmus; i++) T.m.mus[i].F0 *= factors[s];
+    for (int i = 0; i < T.m.nmus; i++)
+      T.m.mus[i].F0 *= factors[s];
     for (int i = 0; i <= 200; i += 20) {
       aswFrame f;
       turnFrame(&T, i * 0.01, &f);
@@ -394,8 +413,8 @@ Test(dynamics, weakening_and_over_capacity, .timeout = 120) {
     cap[s] = f.capacity;
     asw_freeData(T.d);
   }
-  cr_log_info("F0 x 1, 0.6, 0.3: demand %.4f %.4f %.4f, capacity %.3f %.3f %.3f N m", dem[0], dem[1],
-              dem[2], cap[0], cap[1], cap[2]);
+  cr_log_info("F0 x 1, 0.6, 0.3: demand %.4f %.4f %.4f, capacity %.3f %.3f %.3f N m", dem[0],
+              dem[1], dem[2], cap[0], cap[1], cap[2]);
   cr_assert_gt(dem[1], dem[0]);
   cr_assert_gt(dem[2], dem[1]);
   cr_assert_lt(cap[1], cap[0]);
@@ -409,7 +428,8 @@ Test(dynamics, weakening_and_over_capacity, .timeout = 120) {
   cr_assert_gt(f.demand, 1);
   cr_assert_neq(f.ceiling, 0u);
   cr_assert_lt(f.margin, 0);
-  for (int i = 0; i < T.m.nmus; i++) cr_assert(isfinite(f.act[i]) && isfinite(f.mforce[i]));
+  for (int i = 0; i < T.m.nmus; i++)
+    cr_assert(isfinite(f.act[i]) && isfinite(f.mforce[i]));
   asw_freeData(T.d);
 }
 
@@ -446,15 +466,18 @@ Test(dynamics, capacity_low_is_the_capacity_of_the_weakened_model, .timeout = 12
     T.d = asw_makeData(&T.m);
     W.d = asw_makeData(&W.m);
     T.lo.capacity_low_scale = ks[s];
-    for (int i = 0; i < W.m.nmus; i++) W.m.mus[i].F0 *= ks[s];
+    for (int i = 0; i < W.m.nmus; i++)
+      W.m.mus[i].F0 *= ks[s];
     for (int i = 0; i <= 800; i += 40) {
       aswFrame f, g;
       turnFrame(&T, i * 0.01, &f);
       turnFrame(&W, i * 0.01, &g);
       if (!solved(&f)) continue;
       const double tol = 1e-7 * (1 + fabs(g.capacity));
-      cr_expect(fabs(f.capacity_low - g.capacity) <= tol, "k %.2f t %.2f: capacity_low %.9f, "
-                "weakened model %.9f", ks[s], i * 0.01, f.capacity_low, g.capacity);
+      cr_expect(fabs(f.capacity_low - g.capacity) <= tol,
+                "k %.2f t %.2f: capacity_low %.9f, "
+                "weakened model %.9f",
+                ks[s], i * 0.01, f.capacity_low, g.capacity);
       cr_expect(fabs(f.margin_low - g.margin) <= tol);
       if (s == 0) cr_expect(f.capacity_low == f.capacity);
       if (s > 0) cr_expect(f.capacity_low < f.capacity);

@@ -46,8 +46,8 @@ Test(fastmath, sincos_against_libm) {
     n++;
   }
   // Exactly representable neighbours of pi/2 and pi, and the switch to libm.
-  const double xs[] = {0.0,    -0.0,         M_PI_2,   M_PI,     -M_PI,       2 * M_PI,
-                       M_PI_4, nextafter(M_PI_4, 1), 1e5, 1e5 + 1, -1e5 - 1, 1e-300};
+  const double xs[] = {0.0, -0.0,    M_PI_2,   M_PI,  -M_PI, 2 * M_PI, M_PI_4, nextafter(M_PI_4, 1),
+                       1e5, 1e5 + 1, -1e5 - 1, 1e-300};
   for (unsigned i = 0; i < sizeof(xs) / sizeof(xs[0]); i++) {
     double s, c;
     aswf_sincos(xs[i], &s, &c);
@@ -86,10 +86,10 @@ Test(fastmath, atan2_against_libm) {
     if (e > worst) worst = e, aty = y, atx = x;
     n++;
   }
-  const double sp[][2] = {{0, 1},      {-0.0, 1},  {0, -1},       {-0.0, -1}, {1, 0},
-                          {1, -0.0},   {-1, 0},    {-1, -0.0},    {0, 0},     {-0.0, -0.0},
-                          {0, -0.0},   {1, 1},     {-1, -1},      {1e-310, 1}, {1, 1e-310},
-                          {INFINITY, 1}, {1, -INFINITY}, {NAN, 1}, {0.4375, 1}, {0.6875, 1}};
+  const double sp[][2] = {{0, 1},        {-0.0, 1},      {0, -1},    {-0.0, -1},  {1, 0},
+                          {1, -0.0},     {-1, 0},        {-1, -0.0}, {0, 0},      {-0.0, -0.0},
+                          {0, -0.0},     {1, 1},         {-1, -1},   {1e-310, 1}, {1, 1e-310},
+                          {INFINITY, 1}, {1, -INFINITY}, {NAN, 1},   {0.4375, 1}, {0.6875, 1}};
   for (unsigned i = 0; i < sizeof(sp) / sizeof(sp[0]); i++) {
     double a = aswf_atan2(sp[i][0], sp[i][1]), b = atan2(sp[i][0], sp[i][1]);
     cr_assert(signbit(a) == signbit(b) || isnan(b), "atan2(%g, %g): sign of %g vs %g", sp[i][0],
@@ -98,8 +98,10 @@ Test(fastmath, atan2_against_libm) {
     if (e > worst) worst = e, aty = sp[i][0], atx = sp[i][1];
     n++;
   }
-  cr_log_info("aswf_atan2: %d argument pairs, largest difference from libm %.2f ulp "
-              "(y = %.17g, x = %.17g)", n, worst, aty, atx);
+  cr_log_info(
+      "aswf_atan2: %d argument pairs, largest difference from libm %.2f ulp "
+      "(y = %.17g, x = %.17g)",
+      n, worst, aty, atx);
   cr_assert(worst <= 2.5, "atan2 off by %.2f ulp at (%.17g, %.17g)", worst, aty, atx);
 }
 
@@ -108,8 +110,8 @@ Test(fastmath, asin_against_libm) {
   double worst = 0, at = 0;
   int n = 0;
   for (int i = 0; i < 200000; i++) {
-    double x = i < 100000 ? uniform(&rng, -1, 1) : copysign(1 - pow(10, -uniform(&rng, 0, 16)),
-                                                           uniform(&rng, -1, 1));
+    double x = i < 100000 ? uniform(&rng, -1, 1)
+                          : copysign(1 - pow(10, -uniform(&rng, 0, 16)), uniform(&rng, -1, 1));
     double e = ulps(aswf_asin(x), asin(x));
     if (e > worst) worst = e, at = x;
     n++;
@@ -140,8 +142,8 @@ Test(fastmath, exp_against_libm) {
     if (e > worst) worst = e, at = x;
     n++;
   }
-  const double sp[] = {0.0, -0.0, 1, -1, 1e-300, -1e-300, 0.5 * M_LN2, -0.5 * M_LN2, 700, -700,
-                       709.7, -745.2, -1e8, 1e8, HUGE_VAL, -HUGE_VAL};
+  const double sp[] = {0.0, -0.0, 1,     -1,     1e-300, -1e-300, 0.5 * M_LN2, -0.5 * M_LN2,
+                       700, -700, 709.7, -745.2, -1e8,   1e8,     HUGE_VAL,    -HUGE_VAL};
   for (unsigned i = 0; i < sizeof(sp) / sizeof(sp[0]); i++) {
     double e = ulps(aswf_exp(sp[i]), exp(sp[i]));
     if (e > worst) worst = e, at = sp[i];
@@ -149,8 +151,8 @@ Test(fastmath, exp_against_libm) {
   }
   cr_assert(isnan(aswf_exp(NAN)));
   cr_expect(aswf_exp(-1e8) == 0 && aswf_exp(-HUGE_VAL) == 0 && aswf_exp(HUGE_VAL) == HUGE_VAL);
-  cr_log_info("aswf_exp: %d arguments, largest difference from libm %.2f ulp (x = %.17g)", n,
-              worst, at);
+  cr_log_info("aswf_exp: %d arguments, largest difference from libm %.2f ulp (x = %.17g)", n, worst,
+              at);
   cr_assert(worst <= 1.0, "exp off by %.2f ulp at %.17g", worst, at);
 }
 
@@ -158,6 +160,7 @@ Test(fastmath, exp_against_libm) {
 // array, which the kernel flags vectorize): libm to 1 ulp on [-708, 700], 0 below, NaN kept.
 Test(fastmath, exp_flat_against_libm) {
   enum { N = 4096 };
+
   static double x[N], y[N];
   unsigned long long rng = 0x5eedf00au;
   double worst = 0, at = 0;
@@ -168,13 +171,14 @@ Test(fastmath, exp_flat_against_libm) {
              : rep < 90 ? uniform(&rng, -700, 700)
                         : copysign(700 - pow(10, -uniform(&rng, -2, 12)), uniform(&rng, -1, 1));
     }
-    for (int i = 0; i < N; i++) y[i] = aswf_expFlat(x[i]);
+    for (int i = 0; i < N; i++)
+      y[i] = aswf_expFlat(x[i]);
     for (int i = 0; i < N; i++, n++) {
       double e = ulps(y[i], exp(x[i]));
       if (e > worst) worst = e, at = x[i];
     }
   }
-  const double sp[] = {0.0,          -0.0, 1,   -1,   1e-300, -1e-300,
+  const double sp[] = {0.0,         -0.0,         1,   -1,   1e-300, -1e-300,
                        0.5 * M_LN2, -0.5 * M_LN2, 700, -700, -705,   -708};
   for (unsigned i = 0; i < sizeof(sp) / sizeof(sp[0]); i++, n++) {
     double e = ulps(aswf_expFlat(sp[i]), exp(sp[i]));
@@ -187,7 +191,7 @@ Test(fastmath, exp_flat_against_libm) {
   }
   cr_assert(isnan(aswf_expFlat(NAN)));
   cr_assert(aswf_expFlat(1e8) == aswf_expFlat(700) && aswf_expFlat(700) == exp(700));
-  cr_log_info("aswf_expFlat: %d arguments, largest difference from libm %.2f ulp (x = %.17g)",
-              n, worst, at);
+  cr_log_info("aswf_expFlat: %d arguments, largest difference from libm %.2f ulp (x = %.17g)", n,
+              worst, at);
   cr_assert(worst <= 1.0, "expFlat off by %.2f ulp at %.17g", worst, at);
 }

@@ -555,8 +555,8 @@ static void jointCoordinatesTrial(const aswModel* m, const Sample* x, unsigned l
       double s = 0;
       for (int q = 0; q < ASW_NQ; q++)
         s += db[i * ASW_NQ + q] * J[q * ASW_NDOF + j];
-      cr_assert(fabs(s - da[i * ASW_NDOF + j]) < 1e-12, "alpha%d/x%d: %.17g vs %.17g", i + 1, j,
-                s, da[i * ASW_NDOF + j]);
+      cr_assert(fabs(s - da[i * ASW_NDOF + j]) < 1e-12, "alpha%d/x%d: %.17g vs %.17g", i + 1, j, s,
+                da[i * ASW_NDOF + j]);
     }
     cr_assert_eq(a2[i], alpha[i]);
   }
@@ -687,7 +687,8 @@ Test(kinematics, body_rates_equal_jacobian_times_rates) {
   for (int t = 0; t < 200; t++) {
     const Sample x = randomSample(&m, &rng, DRAW_POSE);
     double z[ASW_NDOF], J[ASW_NQ * ASW_NDOF], om[ASW_NBODY][3], v[ASW_NBODY][3];
-    for (int j = 0; j < ASW_NDOF; j++) z[j] = 2 * fixture_rand(&rng) - 1;
+    for (int j = 0; j < ASW_NDOF; j++)
+      z[j] = 2 * fixture_rand(&rng) - 1;
     aswk_jacobian(&x.k, J);
     aswk_bodyRates(&x.k, z, om, v);
     for (int b = 0; b < ASW_NBODY; b++) {
@@ -714,35 +715,40 @@ Test(kinematics, exp_rot_series_and_drift) {
   for (int t = 0; t < 20000; t++) {
     double w[3], R[9];
     const double mag = pow(10, -12 + 11.5 * fixture_rand(&rng));  // 1e-12 .. 0.3
-    for (int c = 0; c < 3; c++) w[c] = mag * (2 * fixture_rand(&rng) - 1);
+    for (int c = 0; c < 3; c++)
+      w[c] = mag * (2 * fixture_rand(&rng) - 1);
     aswv_expRot(R, w);
-    long double th = sqrtl((long double)w[0] * w[0] + (long double)w[1] * w[1] +
-                           (long double)w[2] * w[2]);
+    long double th =
+        sqrtl((long double)w[0] * w[0] + (long double)w[1] * w[1] + (long double)w[2] * w[2]);
     long double u[3] = {w[0] / th, w[1] / th, w[2] / th}, c = cosl(th), s = sinl(th), v = 1 - c;
-    long double Q[9] = {c + u[0] * u[0] * v,        u[0] * u[1] * v - u[2] * s,
-                        u[0] * u[2] * v + u[1] * s, u[1] * u[0] * v + u[2] * s,
-                        c + u[1] * u[1] * v,        u[1] * u[2] * v - u[0] * s,
-                        u[2] * u[0] * v - u[1] * s, u[2] * u[1] * v + u[0] * s,
-                        c + u[2] * u[2] * v};
-    for (int k = 0; k < 9; k++) worst = fmax(worst, (double)fabsl(R[k] - Q[k]));
+    long double Q[9] = {
+        c + u[0] * u[0] * v,        u[0] * u[1] * v - u[2] * s, u[0] * u[2] * v + u[1] * s,
+        u[1] * u[0] * v + u[2] * s, c + u[1] * u[1] * v,        u[1] * u[2] * v - u[0] * s,
+        u[2] * u[0] * v - u[1] * s, u[2] * u[1] * v + u[0] * s, c + u[2] * u[2] * v};
+    for (int k = 0; k < 9; k++)
+      worst = fmax(worst, (double)fabsl(R[k] - Q[k]));
   }
   aswPose p;
   fixture_randomPose(&p, &rng);
   double drift = 0;
   for (int t = 0; t < 1000000; t++) {
     double dx[ASW_NDOF] = {0};
-    for (int c = 0; c < 3; c++) dx[c] = 1e-5 * (2 * fixture_rand(&rng) - 1);
+    for (int c = 0; c < 3; c++)
+      dx[c] = 1e-5 * (2 * fixture_rand(&rng) - 1);
     aswk_step(&p, dx);
   }
   for (int a = 0; a < 3; a++) {
     for (int b = 0; b < 3; b++) {
       double g = 0;
-      for (int r = 0; r < 3; r++) g += p.Rh[3 * r + a] * p.Rh[3 * r + b];
+      for (int r = 0; r < 3; r++)
+        g += p.Rh[3 * r + a] * p.Rh[3 * r + b];
       drift = fmax(drift, fabs(g - (a == b)));
     }
   }
-  cr_log_info("expRot vs Rodrigues (long double), |w| 1e-12 .. 0.3: %.2e; R^T R - I after 1e6 "
-              "steps: %.2e", worst, drift);
+  cr_log_info(
+      "expRot vs Rodrigues (long double), |w| 1e-12 .. 0.3: %.2e; R^T R - I after 1e6 "
+      "steps: %.2e",
+      worst, drift);
   cr_assert(worst < 4e-16, "expRot off by %.3e", worst);
   cr_assert(drift < 1e-14, "rotation drifted by %.3e", drift);
 }
@@ -790,8 +796,7 @@ Test(kinematics, reference_pose) {
   }
   const double wantP[3] = {0, -0.016, -0.590};
   for (int c = 0; c < 3; c++) {
-    cr_assert(fabs(r.P[c] - wantP[c]) < 1e-15, "P[%d] = %.17g, want %.17g", c, r.P[c],
-              wantP[c]);
+    cr_assert(fabs(r.P[c] - wantP[c]) < 1e-15, "P[%d] = %.17g, want %.17g", c, r.P[c], wantP[c]);
   }
   const double HM = asw_ergonomic(&m, r.alpha, NULL);
   cr_assert(HM > 1, "the reference posture is near the alpha4/alpha7 limits: H = %g", HM);
@@ -1117,13 +1122,16 @@ Test(kinematics, logrot_small_and_large) {
                               : 0.0316 * (0.9 + 0.2 * fixture_rand(&rng));
     if (th > 3.0) th = 3.0;  // nearer pi the logarithm itself is ill conditioned
     double u[3], un = 0;
-    for (int c = 0; c < 3; c++) u[c] = 2 * fixture_rand(&rng) - 1, un += u[c] * u[c];
+    for (int c = 0; c < 3; c++)
+      u[c] = 2 * fixture_rand(&rng) - 1, un += u[c] * u[c];
     double w[3], R[9], w2[3];
-    for (int c = 0; c < 3; c++) w[c] = u[c] / sqrt(un) * th;
+    for (int c = 0; c < 3; c++)
+      w[c] = u[c] / sqrt(un) * th;
     ref_expRot(R, w);
     aswv_logRot(w2, R);
     double e = 0;
-    for (int c = 0; c < 3; c++) e = fmax(e, fabs(w2[c] - w[c]));
+    for (int c = 0; c < 3; c++)
+      e = fmax(e, fabs(w2[c] - w[c]));
     e /= 2e-16 + 4 * DBL_EPSILON * th;
     if (e > worst) worst = e, atth = th;
     n++;

@@ -1,5 +1,5 @@
-// test_model.c: the model loader, validator, checks and scaling (engine/io/model_io.c, engine/src/model.c,
-// yschema.c, units.c, error.c). Suite `model`.
+// test_model.c: the model loader, validator, checks and scaling (engine/io/model_io.c,
+// engine/src/model.c, yschema.c, units.c, error.c). Suite `model`.
 //
 // The expected values are typed from the paper's tables (Pennestri et al. 2007) independently
 // of engine/models/paper.yaml, so a transcription slip in either shows up here. Tests run from
@@ -1029,6 +1029,7 @@ Test(model, yschema_screens_explicit_keys) {
        NULL},
       {"g: 'it''s ? quoted'\nh: \"multi\n  line ? here\"\n", NULL},
   };
+
   for (size_t k = 0; k < sizeof(kCases) / sizeof(kCases[0]); k++) {
     char out[1024];
     ysCtx c;

@@ -65,8 +65,8 @@ static void checkArmsFD(const aswModel* m, const aswPose* p, const char* where) 
       double an = arm[i * ASW_NDOF + j];
       // Truncation error h^2 |l'''| ~ 1e-13 m; rounding ~ 1e-16 m / 1e-6 = 1e-10 m.
       cr_expect(fabs(an - fd) <= 1e-9 + 1e-6 * fabs(fd),
-                "%s: %s muscle %s coordinate %d: arm %.10g m vs central difference %.10g m",
-                where, m->name, m->mus[i].name, j, an, fd);
+                "%s: %s muscle %s coordinate %d: arm %.10g m vs central difference %.10g m", where,
+                m->name, m->mus[i].name, j, an, fd);
     }
   }
 }
@@ -247,8 +247,13 @@ Test(muscles, corrected_loads_and_keeps_the_paper_skeleton) {
   // unscaled.
   aswModel v1;
   fixture_loadModel(&v1, "corrected-v1.yaml");
-  const struct { const char* label; double F0; } pub[] = {
+
+  const struct {
+    const char* label;
+    double F0;
+  } pub[] = {
       {"10", 624.3 + 624.3}, {"10bis", 798.52}, {"11", 987.26}, {"8", 624.3}, {"8bis", 435.56}};
+
   for (size_t k = 0; k < sizeof(pub) / sizeof(pub[0]); k++) {
     const aswMuscle* u = &c.mus[findLabel(&c, pub[k].label)];
     cr_expect_float_eq(u->F0 / u->F0_scale, pub[k].F0, 1e-9, "%s", u->name);
@@ -274,8 +279,8 @@ Test(muscles, corrected_extensors_extend_over_the_range) {
       double r = -elbowFlexArm(&m, i, flex[k]);  // extensor moment arm, mm
       cr_expect(r > 0, "triceps %s at %g deg: %g mm, not an extensor", tri[t], flex[k], r);
       if (flex[k] >= 30 && flex[k] <= 90) {
-        cr_expect(r >= 17 && r <= 27, "triceps %s at %g deg: %.1f mm, published 17-27 mm",
-                  tri[t], flex[k], r);
+        cr_expect(r >= 17 && r <= 27, "triceps %s at %g deg: %.1f mm, published 17-27 mm", tri[t],
+                  flex[k], r);
       } else {
         // Straight line without the elbow wrap: smaller near full extension and flexion.
         cr_expect(r >= 10, "triceps %s at %g deg: %.1f mm (at least 10 mm expected)", tri[t],
@@ -303,8 +308,12 @@ Test(muscles, corrected_extensors_extend_over_the_range) {
 Test(muscles, corrected_flexors_at_90_degrees) {
   aswModel m;
   fixture_loadModel(&m, "corrected.yaml");
-  struct { const char* label; double lo, hi; } f[] = {
-      {"8", 40, 52}, {"8bis", 40, 52}, {"11", 20, 32}, {"12", 54, 80}};
+
+  struct {
+    const char* label;
+    double lo, hi;
+  } f[] = {{"8", 40, 52}, {"8bis", 40, 52}, {"11", 20, 32}, {"12", 54, 80}};
+
   for (size_t k = 0; k < sizeof(f) / sizeof(f[0]); k++) {
     int i = findLabel(&m, f[k].label);
     double r = elbowFlexArm(&m, i, 90);
@@ -344,7 +353,8 @@ Test(muscles, paper_triceps_turns_flexor) {
   cr_expect(fabs(elbowFlexArm(&m, t10, 30) - 3.3) < 1.0, "10 at 30: %.2f mm flexor",
             elbowFlexArm(&m, t10, 30));
   int extensors = 0;
-  for (int i = 0; i < m.nmus; i++) extensors += elbowFlexArm(&m, i, 90) < -1e-9;
+  for (int i = 0; i < m.nmus; i++)
+    extensors += elbowFlexArm(&m, i, 90) < -1e-9;
   cr_expect_eq(extensors, 0, "%d muscles of the paper's model extend the elbow at 90 deg",
                extensors);
 }

@@ -319,15 +319,17 @@ Test(posture, solve_frame_reaches_the_same_postures) {
     cr_assert_eq(f1.status, f2.status, "frame %d: %s vs %s", i, asw_frameStatusName(f1.status),
                  asw_frameStatusName(f2.status));
     dH = fmax(dH, fabs(f1.H - f2.H));
-    for (int k = 0; k < ASW_NANGLE; k++) da = fmax(da, fabs(f1.alpha[k] - f2.alpha[k]));
+    for (int k = 0; k < ASW_NANGLE; k++)
+      da = fmax(da, fabs(f1.alpha[k] - f2.alpha[k]));
     st = fmax(st, f1.stationarity);
     if (i > 0) it1 += f1.iterations, it2 += f2.iterations;
   }
   dropData(d1);
   dropData(d2);
-  cr_log_info("asw_solveFrame vs asw_solvePosture, %d frames: max |dH| %.2e, max |d alpha| %.2e "
-              "rad, max Eq. 4 residual %.2e; iterations %ld vs %ld",
-              TURN_FRAMES, dH, da, st, it1, it2);
+  cr_log_info(
+      "asw_solveFrame vs asw_solvePosture, %d frames: max |dH| %.2e, max |d alpha| %.2e "
+      "rad, max Eq. 4 residual %.2e; iterations %ld vs %ld",
+      TURN_FRAMES, dH, da, st, it1, it2);
   // Both marches stop within the tolerances (asw_solveFrame mostly at its predicted posture):
   // H may differ by the knob reaction times the grip tolerance, about 1e-9 here.
   cr_assert(dH < 1e-9 && da < 1e-8, "postures differ: |dH| %.3e, |d alpha| %.3e", dH, da);
@@ -877,6 +879,7 @@ static void writeBytes(char* buf, size_t cap, const char* dir, const char* name,
 // wait on it).
 Test(posture, profile_csv_not_text, .timeout = 10) {
   char* dir = makeTempDir();
+
   static const struct {
     const char* name;
     const char bytes[48];
@@ -889,6 +892,7 @@ Test(posture, profile_csv_not_text, .timeout = 10) {
       {"latin1.csv", "0,1\n0.1,2\xe9\n0.2,3\n0.3,4\n", 20, ASW_ERR_PARSE, ":2", "0xe9"},
       {"escape.csv", "0,1\n0.1,\x1b[2J\n0.2,3\n0.3,4\n", 22, ASW_ERR_PARSE, ":2", "\\x1b[2J"},
   };
+
   for (size_t i = 0; i < sizeof(kCases) / sizeof(kCases[0]); i++) {
     char path[256], want[320];
     writeBytes(path, sizeof(path), dir, kCases[i].name, kCases[i].bytes, kCases[i].n);

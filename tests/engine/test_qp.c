@@ -512,14 +512,15 @@ Test(qp, qp_known_feasible) {
   double a[ASW_QP_MAXN], nu[ASW_QP_MAXK] = {0};
   aswQpInfo info;
   cr_assert_eq(aswq_qpSolve(a, nu, &info, p.W, p.b, p.c, p.n, p.k, &o2), ASW_OK);
-  cr_assert(info.status != ASW_SOLVE_OPTIMAL && info.status != ASW_SOLVE_INFEASIBLE,
-            "status %s", asw_solveStatusName(info.status));
+  cr_assert(info.status != ASW_SOLVE_OPTIMAL && info.status != ASW_SOLVE_INFEASIBLE, "status %s",
+            asw_solveStatusName(info.status));
   cr_assert(allFiniteT(a, p.n) && allFiniteT(nu, p.k) && isfinite(info.residual));
   for (int i = 0; i < p.n; i++)
     cr_assert(a[i] >= 0 && a[i] <= p.c);
-  report("qp known_feasible: %d feasible problems solved identically; an infeasible one ends %s "
-         "after %d iterations with finite outputs",
-         same, asw_solveStatusName(info.status), info.iterations);
+  report(
+      "qp known_feasible: %d feasible problems solved identically; an infeasible one ends %s "
+      "after %d iterations with finite outputs",
+      same, asw_solveStatusName(info.status), info.iterations);
 }
 
 // b = s W a_true for s in {1.5, 3, 10}: GLPK decides feasibility; the QP must agree.
@@ -629,8 +630,8 @@ Test(qp, qp_far_dual_face) {
     double a[ASW_QP_MAXN], nu[ASW_QP_MAXK] = {0};
     aswQpInfo info;
     aswq_qpSolve(a, nu, &info, p.W, p.b, p.c, p.n, p.k, NULL);
-    cr_assert_eq(info.status, ASW_SOLVE_OPTIMAL, "problem %d (tilt %g): %s after %d iterations",
-                 t, tilts[t % 3], asw_solveStatusName(info.status), info.iterations);
+    cr_assert_eq(info.status, ASW_SOLVE_OPTIMAL, "problem %d (tilt %g): %s after %d iterations", t,
+                 tilts[t % 3], asw_solveStatusName(info.status), info.iterations);
     Kkt kk = kktCheck(&p, a, a, nu);
     kmax = fmax(kmax, kktMax(kk));
     cr_assert(kktMax(kk) <= 1e-9, "problem %d (tilt %g, %s): KKT %.3g", t, tilts[t % 3],
@@ -639,8 +640,10 @@ Test(qp, qp_far_dual_face) {
     numax = fmax(numax, normInfT(nu, p.k));
     if (info.iterations > maxit) maxit = info.iterations;
   }
-  report("qp far-dual faces: 150 optimal (max %d iterations, max |nu| %.2g), %d by the polish, "
-         "max KKT %.2e", maxit, numax, npol, kmax);
+  report(
+      "qp far-dual faces: 150 optimal (max %d iterations, max |nu| %.2g), %d by the polish, "
+      "max KKT %.2e",
+      maxit, numax, npol, kmax);
   cr_assert(npol > 0, "no problem needed the polish: the test no longer exercises it");
 }
 
@@ -973,9 +976,9 @@ Test(qp, lp_warm_start, .timeout = 300) {
       cr_assert_eq(aswq_lpSolveWarm(xw, yw, NULL, &iw, &basis, lp.c, lp.A, lp.b, lp.l, lp.u, lp.m,
                                     lp.n, NULL),
                    ASW_OK);
-      cr_assert_eq(aswq_lpSolve(xc, NULL, NULL, &ic, lp.c, lp.A, lp.b, lp.l, lp.u, lp.m, lp.n,
-                                NULL),
-                   ASW_OK);
+      cr_assert_eq(
+          aswq_lpSolve(xc, NULL, NULL, &ic, lp.c, lp.A, lp.b, lp.l, lp.u, lp.m, lp.n, NULL),
+          ASW_OK);
       cr_assert_eq(iw.status, ic.status, "LP %d step %d: warm %s, cold %s", t, step,
                    asw_solveStatusName(iw.status), asw_solveStatusName(ic.status));
       cr_assert_eq(step == 0 ? 0 : iw.warm, iw.warm);
@@ -1021,8 +1024,7 @@ Test(qp, lp_warm_start, .timeout = 300) {
       "equal to the cold solve's to %.2e, KKT/gap %.2e; iterations %.2f warm vs %.2f cold on "
       "average; %d of %d re-solves with at most 3 rows confirmed the kept basis without a pivot",
       nsolve, nwarm, dobj, kkt, (double)itw / nsolve, (double)itc / nsolve, nfast, nsmall);
-  cr_assert(nfast >= nsmall / 4, "the kept basis was confirmed only %d times of %d", nfast,
-            nsmall);
+  cr_assert(nfast >= nsmall / 4, "the kept basis was confirmed only %d times of %d", nfast, nsmall);
   cr_assert(nwarm >= nsolve / 2, "the warm start was taken only %d times of %d", nwarm, nsolve);
   cr_assert(itw < itc, "warm starts saved no iterations (%d vs %d)", itw, itc);
 }
@@ -1056,8 +1058,8 @@ Test(qp, demand_capacity_warm) {
       cr_assert_eq(c1.status, c2.status);
       if (c2.status == ASW_SOLVE_OPTIMAL) {
         dT = fmax(dT, fabs(T1 - T2) / fmax(1, fabs(T2)));
-        cr_assert(fabs(T1 - T2) <= 1e-9 * fmax(1, fabs(T2)), "case %d step %d: T %.17g vs %.17g",
-                  t, step, T1, T2);
+        cr_assert(fabs(T1 - T2) <= 1e-9 * fmax(1, fabs(T2)), "case %d step %d: T %.17g vs %.17g", t,
+                  step, T1, T2);
       }
       if (step > 0) warmIters += d1.lp_iterations + c1.iterations;
       if (step > 0) coldIters += d2.lp_iterations + c2.iterations;
@@ -1069,9 +1071,10 @@ Test(qp, demand_capacity_warm) {
       mulW(p.b, p.W, p.atrue, p.n, p.k);
     }
   }
-  report("demand and capacity with kept bases: max relative difference from scratch %.2e / %.2e; "
-         "%d LP iterations warm against %d cold over 760 re-solves of each",
-         dd, dT, warmIters, coldIters);
+  report(
+      "demand and capacity with kept bases: max relative difference from scratch %.2e / %.2e; "
+      "%d LP iterations warm against %d cold over 760 re-solves of each",
+      dd, dT, warmIters, coldIters);
   cr_assert(warmIters < coldIters / 2);
 }
 
@@ -1169,7 +1172,8 @@ Test(qp, demand_vs_bisection_and_glpk, .timeout = 300) {
     // GLPK: min s s.t. W a = b, a_i - s <= 0, a >= 0.
     const int n = p.n, k = p.k, nc = n + 1, mr = k + n;
     double A[(ASW_QP_MAXK + ASW_QP_MAXN) * (ASW_QP_MAXN + 1)] = {0}, rhs[ASW_QP_MAXK + ASW_QP_MAXN];
-    double cst[ASW_QP_MAXN + 1] = {0}, l[ASW_QP_MAXN + 1] = {0}, u[ASW_QP_MAXN + 1], xg[64], og = NAN;
+    double cst[ASW_QP_MAXN + 1] = {0}, l[ASW_QP_MAXN + 1] = {0}, u[ASW_QP_MAXN + 1], xg[64],
+                             og = NAN;
     int le[ASW_QP_MAXK + ASW_QP_MAXN] = {0};
     for (int j = 0; j < k; j++) {
       for (int i = 0; i < n; i++)
@@ -1194,8 +1198,8 @@ Test(qp, demand_vs_bisection_and_glpk, .timeout = 300) {
     aswq_qpDefaultOption(&qo);
     const double slack = qo.demand_slack;  // the secondary QP's ceiling is s* (1 + slack)
     for (int i = 0; i < n; i++) {
-      cr_assert(a[i] >= 0 && a[i] <= s * (1 + 1.0000001 * slack), "problem %d: a[%d] = %.17g", t,
-                i, a[i]);
+      cr_assert(a[i] >= 0 && a[i] <= s * (1 + 1.0000001 * slack), "problem %d: a[%d] = %.17g", t, i,
+                a[i]);
       am = fmax(am, a[i]), ss += a[i] * a[i], ssg += xg[i] * xg[i];
       int bit = (info.ceiling >> i) & 1u;
       cr_assert(bit == (a[i] >= s * (1 + slack)), "problem %d: ceiling bit %d wrong", t, i);
@@ -1317,8 +1321,8 @@ Test(qp, capacity_vs_glpk) {
     int gs = ref_glpkLp(&og, xg, cst, A, p.b, NULL, l, u, k, n + 1);
     cr_assert(gs >= 0);
     const aswSolveStatus want[] = {ASW_SOLVE_OPTIMAL, ASW_SOLVE_INFEASIBLE, ASW_SOLVE_UNBOUNDED};
-    cr_assert_eq(info.status, want[gs], "case %d: %s, GLPK %d", t,
-                 asw_solveStatusName(info.status), gs);
+    cr_assert_eq(info.status, want[gs], "case %d: %s, GLPK %d", t, asw_solveStatusName(info.status),
+                 gs);
     cr_assert(isfinite(T) && allFiniteT(a, n) && isfinite(info.residual));
     if (gs == 0) {
       double rel = fabs(T + og) / fmax(1, fabs(og));

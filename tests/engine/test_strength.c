@@ -23,7 +23,8 @@ static const double DEG = M_PI / 180;
 static void randomAngles(double u[ASW_NANAT], unsigned long long* st) {
   static const double lo[ASW_NANAT] = {5, 5, -60, -20, -30, -10, -40};
   static const double hi[ASW_NANAT] = {140, 175, 60, 40, 120, 80, 60};
-  for (int k = 0; k < ASW_NANAT; k++) u[k] = (lo[k] + (hi[k] - lo[k]) * fixture_rand(st)) * DEG;
+  for (int k = 0; k < ASW_NANAT; k++)
+    u[k] = (lo[k] + (hi[k] - lo[k]) * fixture_rand(st)) * DEG;
 }
 
 // The poses at the anatomical angles u with angle k moved by +h and by -h.
@@ -48,7 +49,8 @@ static void armsFD(const aswModel* m, const double u[ASW_NANAT], int k, double r
   posesAround(&pp, &pm, u, k, h);
   asw_muscleGeometry(m, &pp, lp, NULL);
   asw_muscleGeometry(m, &pm, lm, NULL);
-  for (int i = 0; i < m->nmus; i++) r[i] = -(lp[i] - lm[i]) / (2 * h);
+  for (int i = 0; i < m->nmus; i++)
+    r[i] = -(lp[i] - lm[i]) / (2 * h);
 }
 
 // Forces at activation 1 (active part, isometric) and passive forces [N] at u.
@@ -142,7 +144,8 @@ Test(strength, optimum_is_the_virtual_work_of_its_forces) {
       const int k = asw_actionAngle(act, &sense);
       armsFD(&m, u, k, r);
       double tau = 0;
-      for (int i = 0; i < m.nmus; i++) tau += sense * (fa[i] * s.act[i] + fp[i]) * r[i];
+      for (int i = 0; i < m.nmus; i++)
+        tau += sense * (fa[i] * s.act[i] + fp[i]) * r[i];
       const double e = fabs(tau - s.torque) / fmax(1, fabs(tau));
       if (e > worst) worst = e;
       n++;
@@ -170,7 +173,8 @@ Test(strength, optimum_matches_glpk) {
     // elbow, pronation and the wrist angles are single coordinates; the shoulder's three
     // anatomical angles span its three coordinates.
     double r[ASW_NANAT][ASW_MAXMUS];
-    for (int k = 0; k < ASW_NANAT; k++) armsFD(&m, u, k, r[k]);
+    for (int k = 0; k < ASW_NANAT; k++)
+      armsFD(&m, u, k, r[k]);
     for (int act = 0; act < ASW_NACTION; act++) {
       const unsigned bal = 1u + (unsigned)(trial % 15);
       int sense;
@@ -200,7 +204,8 @@ Test(strength, optimum_matches_glpk) {
         // tested axis (all three axes when the test is not at the shoulder).
         double D[9], zs[3][3];
         for (int q = 0; q < 3; q++)
-          for (int j = 0; j < 3; j++) D[3 * j + q] = dxdu[sh[q]][j];
+          for (int j = 0; j < 3; j++)
+            D[3 * j + q] = dxdu[sh[q]][j];
         int nz = 0;
         const bool tested = k == sh[0] || k == sh[1] || k == sh[2];
         const double* w = dxdu[k];
@@ -210,26 +215,31 @@ Test(strength, optimum_matches_glpk) {
           if (tested) {
             const double ww = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
             const double zw = z[0] * w[0] + z[1] * w[1] + z[2] * w[2];
-            for (int j = 0; j < 3; j++) z[j] -= zw / ww * w[j];
+            for (int j = 0; j < 3; j++)
+              z[j] -= zw / ww * w[j];
           }
           for (int t = 0; t < nz; t++) {
             const double d = z[0] * zs[t][0] + z[1] * zs[t][1] + z[2] * zs[t][2];
-            for (int j = 0; j < 3; j++) z[j] -= d * zs[t][j];
+            for (int j = 0; j < 3; j++)
+              z[j] -= d * zs[t][j];
           }
           const double nn = sqrt(z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
           if (nn < 1e-6) continue;
-          for (int j = 0; j < 3; j++) zs[nz][j] = z[j] / nn;
+          for (int j = 0; j < 3; j++)
+            zs[nz][j] = z[j] / nn;
           nz++;
         }
         for (int t = 0; t < nz; t++) {
           // Solve D c = z by Cramer's rule.
-          const double det = D[0] * (D[4] * D[8] - D[5] * D[7]) - D[1] * (D[3] * D[8] - D[5] * D[6]) +
+          const double det = D[0] * (D[4] * D[8] - D[5] * D[7]) -
+                             D[1] * (D[3] * D[8] - D[5] * D[6]) +
                              D[2] * (D[3] * D[7] - D[4] * D[6]);
           double c[3];
           for (int q = 0; q < 3; q++) {
             double M[9];
             memcpy(M, D, sizeof(M));
-            for (int j = 0; j < 3; j++) M[3 * j + q] = zs[t][j];
+            for (int j = 0; j < 3; j++)
+              M[3 * j + q] = zs[t][j];
             c[q] = (M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
                     M[2] * (M[3] * M[7] - M[4] * M[6])) /
                    det;

@@ -8,12 +8,12 @@
 #include <hdf5.h>
 #include <sanitizer/common_interface_defs.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <unwind.h>
 
@@ -65,12 +65,13 @@ static int faultSite(void) {
       continue;
     }
     // The sanitizer's interceptors carry the libc names in the fuzzer's own binary.
-    static const char* const kLibc[] = {"malloc", "calloc", "realloc", "free", "memalign",
-                                        "posix_memalign", "aligned_alloc", "memcpy", "memmove",
-                                        "memset", "memcmp", "strlen", "strcmp", "strncmp",
-                                        "strdup", "strndup", "snprintf", "vsnprintf", NULL};
+    static const char* const kLibc[] = {
+        "malloc", "calloc",  "realloc",  "free",      "memalign", "posix_memalign", "aligned_alloc",
+        "memcpy", "memmove", "memset",   "memcmp",    "strlen",   "strcmp",         "strncmp",
+        "strdup", "strndup", "snprintf", "vsnprintf", NULL};
     int libc = 0;
-    for (int k = 0; kLibc[k] && !libc; k++) libc = strcmp(fn, kLibc[k]) == 0;
+    for (int k = 0; kLibc[k] && !libc; k++)
+      libc = strcmp(fn, kLibc[k]) == 0;
     if (libc || strncmp(fn, "__", 2) == 0 || strncmp(fn, "fuzzer::", 8) == 0 || fn[0] == '?' ||
         strstr(fn, "faultSite") || strstr(fn, "onFault") || strstr(fn, "onDeath") ||
         strstr(fn, "onAlarm")) {
@@ -265,8 +266,8 @@ static void fuzzSetUp(FuzzRun* f) {
                                       "shards/shard_000001.h5"};
   for (int i = 0; i < 3; i++) {
     char from[2300], to[300];
-    snprintf(from, sizeof(from), "%s/tests/fuzz/seed/%s", f->root, strchr(seeds[i], '/') ?
-             strchr(seeds[i], '/') + 1 : seeds[i]);
+    snprintf(from, sizeof(from), "%s/tests/fuzz/seed/%s", f->root,
+             strchr(seeds[i], '/') ? strchr(seeds[i], '/') + 1 : seeds[i]);
     snprintf(to, sizeof(to), "%s/%s", f->dir, seeds[i]);
     if (fuzzCopy(from, to) != 0) {
       fprintf(stderr, "fuzz: cannot copy %s\n", from);

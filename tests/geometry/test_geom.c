@@ -1003,6 +1003,7 @@ static void checkFailure(const char* call, aswStatus st, const void* out, const 
 
 Test(geom, bad_mesh_files, .init = tmpSetup, .fini = tmpTeardown) {
   static const char kGarbage[] = "this is not a mesh\n\x01\x02\x03 nor is this 1 2 3\n";
+
   // Text files: the name, the contents, a part of the message (NULL: any message).
   static const struct {
     const char* file;
@@ -1036,6 +1037,7 @@ Test(geom, bad_mesh_files, .init = tmpSetup, .fini = tmpTeardown) {
       // Unknown extension.
       {"box.xyz", "0 0 0\n", "unknown mesh format"},
   };
+
   aswgMesh* m;
   char p[128];
   // Missing file.

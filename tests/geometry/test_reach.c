@@ -242,10 +242,10 @@ Test(reach, samples_inside_own_envelope, .timeout = 300) {
       out++;
       worst = fmax(worst, aswg_envelopeDistance(e, p + 3 * i, NULL));
     }
-    cr_log_info("%s, %zu samples: %zu of %zu further reachable points outside, by up to %.1f mm "
-                "(default margin %.1f mm)",
-                kinds[k] == ASWG_HULL ? "hull" : "alpha shape", n, out, M, 1e3 * worst,
-                1e3 * margin);
+    cr_log_info(
+        "%s, %zu samples: %zu of %zu further reachable points outside, by up to %.1f mm "
+        "(default margin %.1f mm)",
+        kinds[k] == ASWG_HULL ? "hull" : "alpha shape", n, out, M, 1e3 * worst, 1e3 * margin);
     cr_assert(out > 0, "a sampled envelope is expected to miss some reachable points");
     cr_assert(worst < margin, "a reachable point lies %.1f mm outside (margin %.1f mm)",
               1e3 * worst, 1e3 * margin);
@@ -512,8 +512,7 @@ Test(reach, default_turn_clears_default_cockpit, .timeout = 120) {
   DefaultTurn T;
   defaultTurn(&T);
   cr_assert_eq(aswg_clearanceTriangleCount(T.cl, ASW_HAND), 24);  // two boxes, no rim
-  cr_assert_eq(aswg_clearanceTriangleCount(T.cl, ASW_HUMERUS),
-               24 + 2 * ASWG_RIM_NU * ASWG_RIM_NV);
+  cr_assert_eq(aswg_clearanceTriangleCount(T.cl, ASW_HUMERUS), 24 + 2 * ASWG_RIM_NU * ASWG_RIM_NV);
   double mn[4] = {(double)INFINITY, (double)INFINITY, (double)INFINITY, (double)INFINITY};
   for (int i = 0; i < T.nf; i++) {
     double d[4];
@@ -688,8 +687,7 @@ Test(reach, parallel_clearance_equals_serial, .timeout = 120) {
       team = omp_get_num_threads();
     }
     int hit;
-    bad +=
-        aswg_clearanceEval(par + 5 * i, &hit, T.cl, &T.m, &T.s, &T.b[i], ASW_RIGHT) != ASW_OK;
+    bad += aswg_clearanceEval(par + 5 * i, &hit, T.cl, &T.m, &T.s, &T.b[i], ASW_RIGHT) != ASW_OK;
     par[5 * i + 4] = hit;
   }
   cr_assert_eq(team, NT);

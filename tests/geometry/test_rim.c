@@ -127,7 +127,9 @@ Test(rim, brute_force_minimum) {
     }
     const double d = aswg_torusCapsuleClearance(&t, a, b, 0) + t.r;
     double bf = INFINITY;
+
     enum { M = 20000 };
+
     for (int j = 0; j <= M; j++) {
       double p[3], s = (double)j / M;
       for (int i = 0; i < 3; i++)
@@ -153,7 +155,9 @@ Test(rim, fine_mesh_agrees, .timeout = 120) {
   const aswgTorus t = defaultRim();
   aswgMesh* mesh = NULL;
   aswError err;
+
   enum { NU = 720, NV = 90 };
+
   cr_assert_eq(aswg_meshTorus(&mesh, t.center, t.axis, t.R, t.r, NU, NV, &err), ASW_OK, "%s",
                err.msg);
   const double dev = (t.R + t.r) * (1 - cos(kPi / NU)) + t.r * (1 - cos(kPi / NV));
@@ -175,9 +179,10 @@ Test(rim, fine_mesh_agrees, .timeout = 120) {
     n++;
   }
   aswg_meshFree(mesh);
-  cr_log_info("mesh (720 x 90) minus exact torus clearance on 300 segments: %.2e .. %.2e m "
-              "(facet deviation %.2e)",
-              lo, hi, dev);
+  cr_log_info(
+      "mesh (720 x 90) minus exact torus clearance on 300 segments: %.2e .. %.2e m "
+      "(facet deviation %.2e)",
+      lo, hi, dev);
   cr_assert(lo > -dev * (1 + 1e-9), "the mesh is nearer than the torus by %.3e m", -lo);
   cr_assert(hi < dev * (1 + 1e-9), "the mesh is farther by %.3e m (deviation %.3e)", hi, dev);
 }
@@ -227,9 +232,10 @@ Test(rim, default_turn_matches_rim_mesh, .timeout = 120) {
   asw_freeData(d);
   aswg_clearanceFree(cl);
   aswg_meshFree(rm);
-  cr_log_info("default turn, exact rim vs 96 x 12 mesh: max difference %.3e m (facet deviation "
-              "%.3e m); min clearance humerus %.1f, ulna %.1f, radius %.1f mm",
-              worst, dev, 1e3 * mn[0], 1e3 * mn[1], 1e3 * mn[2]);
+  cr_log_info(
+      "default turn, exact rim vs 96 x 12 mesh: max difference %.3e m (facet deviation "
+      "%.3e m); min clearance humerus %.1f, ulna %.1f, radius %.1f mm",
+      worst, dev, 1e3 * mn[0], 1e3 * mn[1], 1e3 * mn[2]);
   cr_assert(worst <= dev * (1 + 1e-9), "exact and mesh rim differ by %.3e m", worst);
   // Bad input: a tube as wide as the rim, NULL, non-finite poses.
   cr_assert_eq(aswg_rimTorus(&t, &c, c.radius, &err), ASW_ERR_INVALID);

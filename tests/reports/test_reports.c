@@ -108,18 +108,16 @@ static void makeResults(const char* path, int with_clearance) {
   static const char* const sm[S] = {"paper", "paper"};
   static const char* const ss[S] = {"right", "left"};
   H5Gclose(H5Gcreate2(f, "/subjects", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+
   const struct {
     const char* path;
     const char* const* v;
     hsize_t n;
-  } lists[] = {{"/muscle", mus, M},
-               {"/joint", jn, 6},
-               {"/parameter", pn, NP},
-               {"/parameter_units", pu, NP},
-               {"/subject", sn, S},
-               {"/subjects/description", sd, S},
-               {"/subjects/model", sm, S},
-               {"/subjects/side", ss, S}};
+  } lists[] = {{"/muscle", mus, M},        {"/joint", jn, 6},
+               {"/parameter", pn, NP},     {"/parameter_units", pu, NP},
+               {"/subject", sn, S},        {"/subjects/description", sd, S},
+               {"/subjects/model", sm, S}, {"/subjects/side", ss, S}};
+
   for (size_t i = 0; i < sizeof(lists) / sizeof(lists[0]); i++)
     putStrings(f, lists[i].path, lists[i].v, lists[i].n, 0);
   uint8_t swept[NP] = {1, 1, 0};
@@ -130,13 +128,12 @@ static void makeResults(const char* path, int with_clearance) {
   double f0[S * M] = {240, 45, 240, 90}, amin[S * 9], amax[S * 9];
   for (int i = 0; i < S * 9; i++)
     amin[i] = -90, amax[i] = 90;
-  const Doubles subjects[] = {
-      {"/subjects/stature_m", 1, &ds, st, "m"},
-      {"/subjects/body_mass_kg", 1, &ds, ma, "kg"},
-      {"/subjects/strength_factor", 2, dsm, sf, "1"},
-      {"/subjects/F0_N", 2, dsm, f0, "N"},
-      {"/subjects/alpha_min_deg", 2, dsa, amin, "deg"},
-      {"/subjects/alpha_max_deg", 2, dsa, amax, "deg"}};
+  const Doubles subjects[] = {{"/subjects/stature_m", 1, &ds, st, "m"},
+                              {"/subjects/body_mass_kg", 1, &ds, ma, "kg"},
+                              {"/subjects/strength_factor", 2, dsm, sf, "1"},
+                              {"/subjects/F0_N", 2, dsm, f0, "N"},
+                              {"/subjects/alpha_min_deg", 2, dsa, amin, "deg"},
+                              {"/subjects/alpha_max_deg", 2, dsa, amax, "deg"}};
   doubles(f, subjects, sizeof(subjects) / sizeof(subjects[0]));
 
   H5Gclose(H5Gcreate2(f, "/cases", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
@@ -194,24 +191,23 @@ static void makeResults(const char* path, int with_clearance) {
   H5LTmake_dataset(f, "/cases/status", 1, &dn, H5T_NATIVE_UINT8, status);
   H5LTmake_dataset(f, "/cases/n_frames", 1, &dn, H5T_NATIVE_INT32, nfr);
   H5LTmake_dataset(f, "/cases/frame_status_count", 2, dfs, H5T_NATIVE_INT32, fsc);
-  const Doubles perCase[] = {
-      {"/cases/knob_angle_deg", 1, &dn, ka, "deg"},
-      {"/cases/knob_height_mm", 1, &dn, kh, "mm"},
-      {"/cases/torque_Nm", 1, &dn, tq, "N*m"},
-      {"/cases/status_theta_deg", 1, &dn, sth, "deg"},
-      {"/metrics/H_peak", 1, &dn, H, "1"},
-      {"/metrics/H_peak_theta_deg", 1, &dn, Hth, "deg"},
-      {"/metrics/demand_peak", 1, &dn, dem, "1"},
-      {"/metrics/demand_peak_theta_deg", 1, &dn, demth, "deg"},
-      {"/metrics/torque_required_peak_Nm", 1, &dn, treq, "N*m"},
-      {"/metrics/margin_min_Nm", 1, &dn, mar, "N*m"},
-      {"/metrics/margin_min_theta_deg", 1, &dn, marth, "deg"},
-      {"/metrics/reaction_force_peak_N", 2, dj, rf, "N"},
-      {"/metrics/reaction_force_peak_theta_deg", 2, dj, rfth, "deg"},
-      {"/metrics/reaction_moment_peak_Nm", 2, dj, rm, "N*m"},
-      {"/metrics/reaction_moment_peak_theta_deg", 2, dj, rfth, "deg"},
-      {"/metrics/activation_peak", 2, dm, act, "1"},
-      {"/metrics/activation_peak_theta_deg", 2, dm, actth, "deg"}};
+  const Doubles perCase[] = {{"/cases/knob_angle_deg", 1, &dn, ka, "deg"},
+                             {"/cases/knob_height_mm", 1, &dn, kh, "mm"},
+                             {"/cases/torque_Nm", 1, &dn, tq, "N*m"},
+                             {"/cases/status_theta_deg", 1, &dn, sth, "deg"},
+                             {"/metrics/H_peak", 1, &dn, H, "1"},
+                             {"/metrics/H_peak_theta_deg", 1, &dn, Hth, "deg"},
+                             {"/metrics/demand_peak", 1, &dn, dem, "1"},
+                             {"/metrics/demand_peak_theta_deg", 1, &dn, demth, "deg"},
+                             {"/metrics/torque_required_peak_Nm", 1, &dn, treq, "N*m"},
+                             {"/metrics/margin_min_Nm", 1, &dn, mar, "N*m"},
+                             {"/metrics/margin_min_theta_deg", 1, &dn, marth, "deg"},
+                             {"/metrics/reaction_force_peak_N", 2, dj, rf, "N"},
+                             {"/metrics/reaction_force_peak_theta_deg", 2, dj, rfth, "deg"},
+                             {"/metrics/reaction_moment_peak_Nm", 2, dj, rm, "N*m"},
+                             {"/metrics/reaction_moment_peak_theta_deg", 2, dj, rfth, "deg"},
+                             {"/metrics/activation_peak", 2, dm, act, "1"},
+                             {"/metrics/activation_peak_theta_deg", 2, dm, actth, "deg"}};
   doubles(f, perCase, sizeof(perCase) / sizeof(perCase[0]));
   const Doubles clearance = {"/metrics/clearance_min_mm", 1, &dn, clr, "mm"};
   doubles(f, &clearance, with_clearance ? 1 : 0);

@@ -30,7 +30,8 @@ static aswsCalib* load(void) {
 // The objective of calibrate.c at log-factors x (the same formula, recomputed here).
 static double objective(const aswsCalib* c, const double* x) {
   double s[ASWS_CAL_MAXGROUP], reg = 0;
-  for (int g = 0; g < c->ngroups; g++) s[g] = exp(x[g]), reg += x[g] * x[g];
+  for (int g = 0; g < c->ngroups; g++)
+    s[g] = exp(x[g]), reg += x[g] * x[g];
   aswModel m;
   asws_calibrationModel(c, s, &m);
   double tau[ASWS_CAL_MAXMEAS], chi2 = 0;
@@ -48,17 +49,18 @@ Test(calibrate, bobyqa_and_subplex_agree_and_the_optimum_is_stationary) {
   aswsCalResult a, b;
   cr_assert(asws_calibrate(c, ASWS_CAL_BOBYQA, &a) == ASW_OK);
   cr_assert(asws_calibrate(c, ASWS_CAL_SUBPLEX, &b) == ASW_OK);
-  printf("calibrate: BOBYQA %.8f (%d evaluations), SUBPLEX %.8f (%d)\n", a.objective,
-         a.evaluations, b.objective, b.evaluations);
-  cr_expect(fabs(a.objective - b.objective) <= 1e-4 * (1 + a.objective),
-            "objectives %.8f and %.8f", a.objective, b.objective);
+  printf("calibrate: BOBYQA %.8f (%d evaluations), SUBPLEX %.8f (%d)\n", a.objective, a.evaluations,
+         b.objective, b.evaluations);
+  cr_expect(fabs(a.objective - b.objective) <= 1e-4 * (1 + a.objective), "objectives %.8f and %.8f",
+            a.objective, b.objective);
   for (int g = 0; g < c->ngroups; g++) {
     cr_expect(fabs(log(a.factor[g] / b.factor[g])) < 5e-3, "group %s: %.5f and %.5f",
               c->groups[g].name, a.factor[g], b.factor[g]);
   }
   // Optimality: central differences of the objective in each log-factor.
   double x[ASWS_CAL_MAXGROUP];
-  for (int g = 0; g < c->ngroups; g++) x[g] = log(a.factor[g]);
+  for (int g = 0; g < c->ngroups; g++)
+    x[g] = log(a.factor[g]);
   const double f0 = objective(c, x);
   cr_expect(fabs(f0 - a.objective) < 1e-9 * (1 + f0), "objective recomputed %.10f vs %.10f", f0,
             a.objective);
@@ -72,8 +74,10 @@ Test(calibrate, bobyqa_and_subplex_agree_and_the_optimum_is_stationary) {
     if (a.at_bound[g] == 0) {
       // Interior: no first-order decrease either way (the objective is piecewise smooth, so
       // allow the kink of a switching LP vertex: both one-sided changes non-negative).
-      cr_expect(fp - f0 > -1e-6 && fm - f0 > -1e-6, "group %s inside its bounds: f %.8f, +h "
-                "%.8f, -h %.8f", c->groups[g].name, f0, fp, fm);
+      cr_expect(fp - f0 > -1e-6 && fm - f0 > -1e-6,
+                "group %s inside its bounds: f %.8f, +h "
+                "%.8f, -h %.8f",
+                c->groups[g].name, f0, fp, fm);
     } else {
       // At a bound: moving inward does not decrease the objective.
       const double inward = a.at_bound[g] > 0 ? fm : fp;
@@ -121,6 +125,7 @@ Test(calibrate, bad_files_are_refused_with_their_place) {
   const char* dir = getenv("ASW_ROOT") ? getenv("ASW_ROOT") : ".";
   char models[2100];
   snprintf(models, sizeof(models), "%s/engine/models", dir);
+
   const struct {
     const char* text;
     const char* msg;
@@ -139,6 +144,7 @@ Test(calibrate, bad_files_are_refused_with_their_place) {
        "sd_Nm: 0, source: s, use: fit}\n",
        "sd_Nm"},
   };
+
   char tmpl[] = "/tmp/asw_cal_XXXXXX";
   const char* tdir = mkdtemp(tmpl);
   cr_assert(tdir);

@@ -45,7 +45,8 @@ Test(profile, isncsci_level_definition) {
   double g[ASWS_NKEY];
   asws_isncsciDefaultGrades(g, ASW_ROOT_C6, 4);
   const double want[ASWS_NKEY] = {5, 4, 1, 0, 0};
-  for (int k = 0; k < ASWS_NKEY; k++) cr_expect(g[k] == want[k], "key %d: %g", k, g[k]);
+  for (int k = 0; k < ASWS_NKEY; k++)
+    cr_expect(g[k] == want[k], "key %d: %g", k, g[k]);
   cr_expect(asws_isncsciCheck(g, ASW_ROOT_C6) == 0);
   g[0] = 4;  // C5 not intact above a C6 level
   cr_expect(asws_isncsciCheck(g, ASW_ROOT_C6) == 1);
@@ -71,6 +72,7 @@ Test(profile, motor_level_factors_by_hand) {
       // C8: C5-C7 intact, C8 at 0.52, T1 at 0.
       {"C8", 1, 0.25 + 0.5 + 0.25 * 0.52, (1 + 1 + 2 + 2 * 0.52) / 8, 0.25 + 0.5 * 0.52, 1},
   };
+
   for (size_t k = 0; k < sizeof(h) / sizeof(h[0]); k++) {
     char st[128];
     snprintf(st, sizeof(st), "{isncsci: {level: %s}, spared: 1}", h[k].level);
@@ -79,8 +81,8 @@ Test(profile, motor_level_factors_by_hand) {
     cr_assert(loadSubject(&s, st, &err) == ASW_OK, "%s", err.msg);
     const double* f = s.subjects[0].strength;
     cr_expect_float_eq(f[muscle(&s, "deltoid")], h[k].deltoid, 1e-12, "%s deltoid", h[k].level);
-    cr_expect_float_eq(f[muscle(&s, "triceps_brachii_lat_med")], h[k].triceps, 1e-12,
-                       "%s triceps", h[k].level);
+    cr_expect_float_eq(f[muscle(&s, "triceps_brachii_lat_med")], h[k].triceps, 1e-12, "%s triceps",
+                       h[k].level);
     cr_expect_float_eq(f[muscle(&s, "pectoralis_major")], h[k].pec, 1e-12, "%s pec", h[k].level);
     cr_expect_float_eq(f[muscle(&s, "flexor_carpi_ulnaris")], h[k].fcu, 1e-12, "%s FCU",
                        h[k].level);
@@ -117,8 +119,9 @@ Test(profile, root_lesion_mmt_and_ratios) {
   cr_expect_float_eq(f[muscle(&s, "pectoralis_major")], 0.75, 1e-12);
   asws_freeStudy(&s);
   // Manual muscle test grades replace, measured ratios multiply.
-  cr_assert(loadSubject(&s, "{mmt: {groups: {elbow_flexor: 4}, muscles: {brachialis: 3}}, "
-                            "muscles: {biceps_brachii_long: 0.5}}",
+  cr_assert(loadSubject(&s,
+                        "{mmt: {groups: {elbow_flexor: 4}, muscles: {brachialis: 3}}, "
+                        "muscles: {biceps_brachii_long: 0.5}}",
                         &err) == ASW_OK,
             "%s", err.msg);
   f = s.subjects[0].strength;
@@ -141,6 +144,7 @@ Test(profile, bad_clinical_input_is_refused_with_its_place) {
       {"{mmt: {groups: {elbow_flexor: 6}}}", "out of range"},
       {"{mmt: {muscles: {deltiod: 3}}}", "did you mean 'deltoid'"},
   };
+
   for (size_t k = 0; k < sizeof(bad) / sizeof(bad[0]); k++) {
     aswsStudy s;
     aswError err;
@@ -154,9 +158,9 @@ Test(profile, bad_clinical_input_is_refused_with_its_place) {
 Test(profile, shipped_profiles_by_name_and_as_files) {
   // Every shipped profile loads by name; a study names it with `profile:`, the item's side and
   // size override it, and its strength keys may not be repeated beside it.
-  const char* names[] = {"reference",           "c5_tetraplegia",     "c6_tetraplegia",
-                         "c7_tetraplegia",      "c8_tetraplegia",     "hemiparesis_stroke",
-                         "rheumatoid_arthritis", "brachial_plexus_upper"};
+  const char* names[] = {
+      "reference",      "c5_tetraplegia",     "c6_tetraplegia",       "c7_tetraplegia",
+      "c8_tetraplegia", "hemiparesis_stroke", "rheumatoid_arthritis", "brachial_plexus_upper"};
   for (size_t k = 0; k < sizeof(names) / sizeof(names[0]); k++) {
     aswsSubject sj;
     aswError err;
@@ -178,8 +182,7 @@ Test(profile, shipped_profiles_by_name_and_as_files) {
   cr_expect(s.subjects[0].side == ASW_LEFT && s.subjects[0].stature == 1.8);
   cr_expect(s.subjects[0].isncsci_level == ASW_ROOT_C6);
   asws_freeStudy(&s);
-  const char* twice =
-      "study: p\nsubjects:\n  - {profile: c6_tetraplegia, strength: {all: 0.5}}\n";
+  const char* twice = "study: p\nsubjects:\n  - {profile: c6_tetraplegia, strength: {all: 0.5}}\n";
   cr_expect(asws_loadStudyString(&s, twice, strlen(twice), "p.yaml", ".", fixture_modelsDir(),
                                  &err) != ASW_OK);
   cr_expect(strstr(err.msg, "p.yaml:3:") && strstr(err.msg, "takes its strength from the profile"),

@@ -49,7 +49,8 @@ Test(sha256, fips_vectors) {
   }
   unsigned char d[32];
   asws_sha256Final(&c, d);
-  for (int i = 0; i < 32; i++) snprintf(hex + 2 * i, 3, "%02x", d[i]);
+  for (int i = 0; i < 32; i++)
+    snprintf(hex + 2 * i, 3, "%02x", d[i]);
   cr_expect_str_eq(hex, "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
@@ -208,8 +209,10 @@ Test(lhs, stratified_and_reproducible_by_seed) {
       cr_expect(memcmp(p, p0, sizeof(p)) == 0 && a == 1 && s0 == 0);
     }
   }
-  for (int k = 0; k < 40; k++) cr_expect_eq(strata[k], 1, "stratum %d used once", k);
-  for (int k = 0; k < 4; k++) cr_expect_eq(levels[k], 10, "list level %d used 10 times", k);
+  for (int k = 0; k < 40; k++)
+    cr_expect_eq(strata[k], 1, "stratum %d used once", k);
+  for (int k = 0; k < 4; k++)
+    cr_expect_eq(levels[k], 10, "list level %d used 10 times", k);
   cr_expect_gt(differ, 70, "another seed gives other samples");
   asws_freeStudy(&s);
   asws_freeStudy(&t);
@@ -273,8 +276,9 @@ Test(study, bad_corpus) {
 Test(study, messages_name_input) {
   aswError err;
   cr_expect_lt(loadFail("study: x\ncockpit: {tilt_deg: 95}\n", &err), 0);
-  cr_expect(strstr(err.msg, "test.yaml:2:21: error: '/cockpit/tilt_deg' = 95 deg out of range") != NULL,
-            "%s", err.msg);
+  cr_expect(
+      strstr(err.msg, "test.yaml:2:21: error: '/cockpit/tilt_deg' = 95 deg out of range") != NULL,
+      "%s", err.msg);
   cr_expect_eq(err.code, ASW_ERR_RANGE);
 }
 
@@ -339,7 +343,9 @@ Test(shards, packed_chunks_read_back_exactly, .timeout = 120) {
        "task: {turn: {from_deg: 0, to_deg: 180, duration_s: 8}, rate_hz: 100}\n"
        "cockpit: {knob_angle_deg: [-120, -90, -60, -30]}\n"
        "store: {envelope: frames}\n");
+
   enum { N = 40 };
+
   aswData* d = asw_makeData(&s.subjects[0].model);
   aswsRecord r;
   cr_assert_eq(asws_recordInit(&r, &s), ASW_OK);
@@ -367,8 +373,8 @@ Test(shards, packed_chunks_read_back_exactly, .timeout = 120) {
     cr_assert_gt(pk.nchunk, 2, "the envelope spans several chunks (%d)", pk.nchunk);
     for (int packed = 0; packed < 2; packed++) {
       const int64_t shard = 2 * l + packed;
-      cr_assert_eq(asws_h5WriteShard(&s, &r, dir, shard, shard * N, N, recs, 1,
-                                     packed ? &pk : NULL, msg, sizeof(msg)),
+      cr_assert_eq(asws_h5WriteShard(&s, &r, dir, shard, shard * N, N, recs, 1, packed ? &pk : NULL,
+                                     msg, sizeof(msg)),
                    0, "%s", msg);
       char name[64];
       asws_shardName(name, sizeof(name), shard);
@@ -433,11 +439,13 @@ Test(study, eta_follows_the_recent_rate) {
   cr_assert(fabs(rate - 10) < 1 && fabs(eta - 6) < 0.6, "rate %.3g /s, ETA %.3g s", rate, eta);
   // A steady run: the rate is the steady rate, also an hour in.
   memset(&w, 0, sizeof(w));
-  for (int k = 0; k <= 3600; k++) asws_rateAdd(&w, k, 17 * (int64_t)k);
+  for (int k = 0; k <= 3600; k++)
+    asws_rateAdd(&w, k, 17 * (int64_t)k);
   cr_assert(fabs(asws_rateGet(&w, 3600, 17 * 3600, 4) - 17) < 1e-9);
   // Slow cases: the window reaches back until enough cases are in it.
   memset(&w, 0, sizeof(w));
-  for (int k = 0; k <= 60; k++) asws_rateAdd(&w, k, k / 20);
+  for (int k = 0; k <= 60; k++)
+    asws_rateAdd(&w, k, k / 20);
   const double slow = asws_rateGet(&w, 60, 3, 2);
   cr_assert(slow > 0.04 && slow < 0.06, "one case per 20 s: %.3g /s", slow);
   memset(&w, 0, sizeof(w));

@@ -50,7 +50,9 @@ static double medianCapacity(const aswModel* m, int dir) {
   aswCockpit ck;
   asw_defaultCockpit(&ck);
   ck.knob_angle = 0;  // 12 o'clock at theta = 0
+
   enum { N = 181 };
+
   static double t[N], th[N];
   const double speed = 30 * M_PI / 180;  // rad/s
   for (int i = 0; i < N; i++) {
@@ -124,12 +126,10 @@ Test(mitarai, c6_and_c7_c8_groups_inside_mean_plus_minus_sd) {
     int dir;
     double mean, sd;  // kgf m
     const char* role;
-  } g[] = {{"C6", -1, 0.40, 0.12, "calibration"},
-           {"C6", 1, 0.52, 0.16, "prediction"},
-           {"C7", -1, 0.76, 0.15, "prediction"},
-           {"C7", 1, 0.81, 0.16, "prediction"},
-           {"C8", -1, 0.76, 0.15, "prediction"},
-           {"C8", 1, 0.81, 0.16, "prediction"}};
+  } g[] = {{"C6", -1, 0.40, 0.12, "calibration"}, {"C6", 1, 0.52, 0.16, "prediction"},
+           {"C7", -1, 0.76, 0.15, "prediction"},  {"C7", 1, 0.81, 0.16, "prediction"},
+           {"C8", -1, 0.76, 0.15, "prediction"},  {"C8", 1, 0.81, 0.16, "prediction"}};
+
   for (size_t k = 0; k < sizeof(g) / sizeof(g[0]); k++) {
     const double c = medianFor(g[k].level, 0, g[k].dir);
     const double mean = g[k].mean * KGFM, sd = g[k].sd * KGFM;
