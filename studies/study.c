@@ -1434,13 +1434,18 @@ static void readGeometry(Loader* L, struct fy_node* root) {
 }
 
 // A calendar date "YYYY-MM-DD" (1900..2199, the month's days, leap years).
-static bool validDate(const char* d) {
-  int y, m, dd;
-  char tail;
-  if (strlen(d) != 10 || d[4] != '-' || d[7] != '-' ||
-      sscanf(d, "%4d-%2d-%2d%c", &y, &m, &dd, &tail) != 3) {
-    return false;
+static int digitsAt(const char* s, int n) {
+  int v = 0;
+  for (int i = 0; i < n; i++) {
+    if (s[i] < '0' || s[i] > '9') return -1;
+    v = 10 * v + (s[i] - '0');
   }
+  return v;
+}
+
+static bool validDate(const char* d) {
+  if (strlen(d) != 10 || d[4] != '-' || d[7] != '-') return false;
+  const int y = digitsAt(d, 4), m = digitsAt(d + 5, 2), dd = digitsAt(d + 8, 2);
   static const int kDays[12] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
   if (y < 1900 || y > 2199 || m < 1 || m > 12 || dd < 1 || dd > kDays[m - 1]) return false;
   const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;

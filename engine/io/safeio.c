@@ -417,8 +417,9 @@ int aswio_appendLine(const char* path, const char* line, char* msg, size_t cap) 
     close(fd);
     return fail(msg, cap, ASWIO_EIO, "out of memory writing '%s'", shown(path).s);
   }
-  memcpy(buf, line,
-         n);  // NOLINT(bugprone-not-null-terminated-result): bytes for write(), not a string
+  // Bytes for write(), not a string:
+  // NOLINTNEXTLINE(bugprone-not-null-terminated-result)
+  memcpy(buf, line, n);
   buf[n] = '\n';
   // One write: a line is appended whole or, on a full disk, cut off again (the file keeps
   // whole lines only) and reported.

@@ -157,11 +157,12 @@ int aswd_buildProblem(const aswModel* m, const aswLoadOption* o, const aswCockpi
   P->n = n;
   // Grip target, kinematics and the null space of the grip Jacobian: from the posture solver
   // when it left them for exactly this pose, wheel angle and cockpit, else computed here.
-  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison): bits on purpose, as above
-  if (pc && pc->valid && memcmp(&pc->pose, &f->pose, sizeof(aswPose)) == 0 &&
-      memcmp(&pc->theta, &f->theta, sizeof(aswNum)) ==
-          0 &&  // NOLINT(bugprone-suspicious-memory-comparison)
-      sameCockpit(&pc->cockpit, c)) {
+  // Bits on purpose, as above (the suppression spans the two comparisons).
+  // NOLINTBEGIN(bugprone-suspicious-memory-comparison)
+  const int same = pc && pc->valid && memcmp(&pc->pose, &f->pose, sizeof(aswPose)) == 0 &&
+                   memcmp(&pc->theta, &f->theta, sizeof(aswNum)) == 0;
+  // NOLINTEND(bugprone-suspicious-memory-comparison)
+  if (same && sameCockpit(&pc->cockpit, c)) {
     if (pc->rcond < 1e-12) return -1;
     hit = 1;
     P->g = pc->grip;
