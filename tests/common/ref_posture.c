@@ -67,33 +67,10 @@ void ref_leftJacobian(double J[9], const double w[3]) {
 }
 
 void ref_logRot(double w[3], const double R[9]) {
-  // Rotation matrix -> unit quaternion (largest-pivot branch), then w = 2 atan2(|v|, s) v / |v|.
-  double q[4], tr = R[0] + R[4] + R[8];
-  if (tr >= R[0] && tr >= R[4] && tr >= R[8]) {
-    double s = sqrt(1 + tr) * 2;
-    q[0] = 0.25 * s;
-    q[1] = (R[7] - R[5]) / s;
-    q[2] = (R[2] - R[6]) / s;
-    q[3] = (R[3] - R[1]) / s;
-  } else if (R[0] >= R[4] && R[0] >= R[8]) {
-    double s = sqrt(1 + R[0] - R[4] - R[8]) * 2;
-    q[0] = (R[7] - R[5]) / s;
-    q[1] = 0.25 * s;
-    q[2] = (R[1] + R[3]) / s;
-    q[3] = (R[2] + R[6]) / s;
-  } else if (R[4] >= R[8]) {
-    double s = sqrt(1 + R[4] - R[0] - R[8]) * 2;
-    q[0] = (R[2] - R[6]) / s;
-    q[1] = (R[1] + R[3]) / s;
-    q[2] = 0.25 * s;
-    q[3] = (R[5] + R[7]) / s;
-  } else {
-    double s = sqrt(1 + R[8] - R[0] - R[4]) * 2;
-    q[0] = (R[3] - R[1]) / s;
-    q[1] = (R[2] + R[6]) / s;
-    q[2] = (R[5] + R[7]) / s;
-    q[3] = 0.25 * s;
-  }
+  // Rotation matrix -> unit quaternion with q[0] >= 0 (the engine's, largest-pivot branch), then
+  // w = 2 atan2(|v|, s) v / |v|.
+  double q[4];
+  asw_quatFromRotation(q, R);
   if (q[0] < 0) {
     for (int i = 0; i < 4; i++)
       q[i] = -q[i];
