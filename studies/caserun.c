@@ -24,6 +24,12 @@ static int caseStatusOf(int sev) {
   return map[sev];
 }
 
+int asws_resultStatus(int nframes, const aswsCaseResult* res) {
+  if (!res) return ASWS_CASE_ERROR;
+  if (res->reach_skipped) return ASWS_CASE_OUT_OF_REACH;
+  return nframes > 0 && res->worst >= 0 ? caseStatusOf(res->worst) : ASWS_CASE_ERROR;
+}
+
 // The activation envelope of a case, filled frame by frame (the observer of asws_solveCase).
 typedef struct {
   const aswsStudy* s;
@@ -66,6 +72,11 @@ void asws_studyCase(const aswsStudy* s, int64_t idx, aswsCase* c, aswProfile* mj
   int subj = 0;
   asws_caseParams(s, idx, p, &subj);
   *subject = subj;
+  asws_paramCase(s, p, subj, c, mj);
+}
+
+void asws_paramCase(const aswsStudy* s, const double p[ASWS_NPARAM], int subj, aswsCase* c,
+                    aswProfile* mj) {
   const aswsSubject* sj = &s->subjects[subj];
   const aswModel* m = &sj->model;
 
@@ -176,8 +187,7 @@ int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r) {
       *FIELD(r, MARGIN_LOW_TH, double) = degOf(res.margin_low_min_theta);
     }
   }
-  int status = c.nframes > 0 && res.worst >= 0 ? caseStatusOf(res.worst) : ASWS_CASE_ERROR;
-  if (res.reach_skipped) status = ASWS_CASE_OUT_OF_REACH;
+  const int status = asws_resultStatus(c.nframes, &res);
   *FIELD(r, STATUS, uint8_t) = (uint8_t)status;
   *FIELD(r, STATUS_FRAME, int32_t) = res.worst_frame;
   *FIELD(r, STATUS_THETA, double) = degOf(res.worst_theta);

@@ -3,6 +3,7 @@
 
 #include <stdbool.h>
 #include <stdio.h>
+#include <time.h>
 
 hid_t asws_h5StrType(void) {
   hid_t t = H5Tcopy(H5T_C_S1);
@@ -89,4 +90,11 @@ int asws_h5WriteNumbers1(hid_t loc, const char* name, hid_t ft, hid_t mt, hsize_
   }
   H5Sclose(sp);
   return rc < 0 ? -1 : 0;
+}
+
+void asws_utcNow(char* buf, size_t cap) {
+  time_t t = time(NULL);
+  struct tm tm;
+  gmtime_r(&t, &tm);
+  strftime(buf, cap, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }

@@ -26,6 +26,9 @@ int64_t asws_h5ReadAttrI64(hid_t obj, const char* name, int64_t dflt);
 // not one element, or not such a string.
 void asws_h5ReadAttrStr(hid_t obj, const char* name, char* out, size_t cap);
 
+// The time now as UTC ISO 8601 ("2026-01-31T12:00:00Z"), for the files' timestamps.
+void asws_utcNow(char* buf, size_t cap);
+
 // A 1-D dataset of n numbers (file type ft, memory type mt) with its units and long_name
 // attributes. 0, or -1.
 int asws_h5WriteNumbers1(hid_t loc, const char* name, hid_t ft, hid_t mt, hsize_t n,

@@ -292,13 +292,6 @@ static hid_t chunkedDcpl(const aswsOutput* o, int rank, const hsize_t* dims, int
 //------------------------------------------------------------------------------------------------
 // Shards
 
-static void utcNow(char* buf, size_t cap) {
-  time_t t = time(NULL);
-  struct tm tm;
-  gmtime_r(&t, &tm);
-  strftime(buf, cap, "%Y-%m-%dT%H:%M:%SZ", &tm);
-}
-
 // Gather output i of count records into col (count x inner elements).
 static void gather(const aswsRecord* layout, int i, size_t nbytes, const unsigned char* recs,
                    int count, unsigned char* col) {
@@ -472,7 +465,7 @@ int asws_h5WriteShard(const aswsStudy* s, const aswsRecord* layout, const char* 
     return -1;
   }
   char now[32];
-  utcNow(now, sizeof(now));
+  asws_utcNow(now, sizeof(now));
   bool ok = asws_h5AttrStr(f, "format_name", "armsweep-shard") == 0 && asws_h5AttrI64(f, "format_version", 1) == 0 &&
             asws_h5AttrI64(f, "shard_index", shard) == 0 && asws_h5AttrI64(f, "first_case", first) == 0 &&
             asws_h5AttrI64(f, "n_cases", count) == 0 && asws_h5AttrI64(f, "complete", complete) == 0 &&

@@ -37,6 +37,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "h5attr.h"
 #include "h5io.h"
 #include "armsweep_io.h"
 #include "screen.h"
@@ -50,13 +51,6 @@ static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
-static void utcNow(char* buf, size_t cap) {
-  time_t t = time(NULL);
-  struct tm tm;
-  gmtime_r(&t, &tm);
-  strftime(buf, cap, "%Y-%m-%dT%H:%M:%SZ", &tm);
 }
 
 static char* readText(const char* path, size_t* len) {
@@ -312,7 +306,7 @@ static void progress(Run* r, int final) {
 static int writeStatus(Run* r, const char* state, char* msg, size_t cap) {
   cJSON* j = cJSON_CreateObject();
   char now[32];
-  utcNow(now, sizeof(now));
+  asws_utcNow(now, sizeof(now));
   double t = now_s();
   double rate = runRate(r, t, strcmp(state, "running") != 0);
   cJSON_AddStringToObject(j, "state", state);
@@ -613,7 +607,7 @@ static int fail(aswsRunReport* rep, int code, const char* fmt, ...) {
 static int writeManifest(Run* r, const char* prev_sha, const char* created, const char* why) {
   cJSON* j = cJSON_CreateObject();
   char now[32], abs_dir[4096] = "";
-  utcNow(now, sizeof(now));
+  asws_utcNow(now, sizeof(now));
   if (!realpath(r->s->dir, abs_dir)) snprintf(abs_dir, sizeof(abs_dir), "%s", r->s->dir);
   cJSON_AddStringToObject(j, "format", "armsweep-run");
   cJSON_AddNumberToObject(j, "format_version", 2);
@@ -803,7 +797,7 @@ static int scanShards(Run* r, aswsRunReport* rep) {
 static char* sessionJson(Run* r, const char* state, int code, const char* error) {
   cJSON* j = cJSON_CreateObject();
   char now[32], host[256] = "";
-  utcNow(now, sizeof(now));
+  asws_utcNow(now, sizeof(now));
   gethostname(host, sizeof(host) - 1);
   cJSON_AddStringToObject(j, "started_utc", r->started);
   cJSON_AddStringToObject(j, "finished_utc", now);
@@ -845,7 +839,7 @@ static int buildIndex(Run* r, const char* state, const char* session, char* msg,
   cJSON* m = readJson(mpath);
   snprintf(p.started_utc, sizeof(p.started_utc), "%s", m ? jstr(m, "created_utc") : r->started);
   cJSON_Delete(m);
-  if (strcmp(state, "running") != 0) utcNow(p.finished_utc, sizeof(p.finished_utc));
+  if (strcmp(state, "running") != 0) asws_utcNow(p.finished_utc, sizeof(p.finished_utc));
   char spath[1100];
   snprintf(spath, sizeof(spath), "%s/sessions.jsonl", r->dir);
   char* sessions = readText(spath, NULL);
@@ -1165,7 +1159,7 @@ int asws_run(aswsStudy* s, const aswsRunOptions* o, aswsRunReport* rep) {
   r.threads = o->threads > 0 ? o->threads : omp_get_max_threads();
   r.N = o->case_limit > 0 && o->case_limit < s->ncases ? o->case_limit : s->ncases;
   rep->ncases = s->ncases;
-  utcNow(r.started, sizeof(r.started));
+  asws_utcNow(r.started, sizeof(r.started));
   if (asws_recordInit(&r.layout, s) != ASW_OK) return fail(rep, 4, "out of memory");
   r.ifilt = asws_outputIndex(s, "/cases/reach_filtered");
   r.fill = malloc(r.layout.bytes);

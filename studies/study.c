@@ -248,6 +248,7 @@ static const ysKey kRootKeys[] = {
     {.name = "store", .type = YS_MAP, .keys = kStoreKeys},
     {.name = "geometry", .type = YS_MAP, .keys = kGeometryKeys},
     {.name = "run_limits", .type = YS_MAP, .keys = kRunLimitKeys},
+    {.name = "optimize", .type = YS_MAP, .keys = asws_optKeys},
     {0}};
 static const ysKey kRootSchema = {.name = "study", .type = YS_MAP, .keys = kRootKeys};
 
@@ -1311,7 +1312,8 @@ static void readGeometry(Loader* L, struct fy_node* root) {
   }
 }
 
-// The canonical hash (aswsStudy.canon_sha256): every top-level pair but run_limits, emitted
+// The canonical hash (aswsStudy.canon_sha256): every top-level pair but run_limits and
+// optimize, emitted
 // as one-line JSON (libfyaml drops comments; quoting and layout become one form), one per line.
 // Values stay as written (2.50 is not 2.5): only what cannot change a case is left out.
 static void canonicalHash(struct fy_node* root, char out[65]) {
@@ -1323,7 +1325,8 @@ static void canonicalHash(struct fy_node* root, char out[65]) {
   struct fy_node_pair* p;
   while ((p = fy_node_mapping_iterate(root, &it)) != NULL) {
     const char* key = fy_node_get_scalar0(fy_node_pair_key(p));
-    if (key && strcmp(key, "run_limits") == 0) continue;
+    // Neither changes a case; `optimize` has its own hash (aswsOptSpec.sha256).
+    if (key && (strcmp(key, "run_limits") == 0 || strcmp(key, "optimize") == 0)) continue;
     char* k = fy_emit_node_to_string(fy_node_pair_key(p), fl);
     char* v = fy_emit_node_to_string(fy_node_pair_value(p), fl);
     asws_sha256Update(&h, k ? k : "", k ? strlen(k) : 0);
@@ -1358,6 +1361,7 @@ static aswStatus loadParsed(ysCtx* c, aswsStudy* s, const char* models_dir) {
   if (ys_errorCount(c) == 0) readSampling(&L, root);
   if (ys_errorCount(c) == 0) readStore(&L, root);
   if (ys_errorCount(c) == 0) readGeometry(&L, root);
+  if (ys_errorCount(c) == 0) asws_optRead(c, s, root, L.param_node);
   if (ys_errorCount(c) > 0) return c->code;
   s->capacity_low = 0;
   for (int i = 0; i < s->nsubjects; i++) {

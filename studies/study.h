@@ -20,6 +20,7 @@
 
 #include "armsweep.h"
 #include "case.h"
+#include "optspec.h"
 #include "schema.h"
 
 //------------------------------------------------------------------------------------------------
@@ -195,6 +196,9 @@ typedef struct aswsStudy_ {
   int noutputs;
   aswsOutput outputs[ASWS_NOUTPUT];
   int outpos[ASWS_NOUTPUT];
+
+  // The `optimize:` section (studies/optspec.c, docs/optimize.md); opt.enabled = 0 without one.
+  aswsOptSpec opt;
 } aswsStudy;
 
 // Load and validate a study file. models_dir is where shipped model names ("paper") are found.
@@ -271,6 +275,10 @@ typedef struct aswsRecord_ {
 aswStatus asws_recordInit(aswsRecord* r, const aswsStudy* s);
 void asws_recordFree(aswsRecord* r);
 
+// The case status (ASWS_CASE_*) of a solved case of nframes frames; res NULL: the case could
+// not be run (ASWS_CASE_ERROR).
+int asws_resultStatus(int nframes, const aswsCaseResult* res);
+
 // Compute case idx into r (workspace d, reset here). Returns the case status.
 int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r);
 
@@ -279,6 +287,12 @@ int asws_runCase(const aswsStudy* s, aswData* d, int64_t idx, aswsRecord* r);
 // the minimum-jerk profile the case may point to; it must outlive c).
 void asws_studyCase(const aswsStudy* s, int64_t idx, aswsCase* c, aswProfile* mj,
                     double p[ASWS_NPARAM], int* subject);
+
+// The same case from parameter values chosen by the caller (the optimizer, studies/optimize.c):
+// p[ASWS_NPARAM] in study units and subject index `subject`; asws_studyCase is this function on
+// the parameters of case idx, so both build a case from the same values the same way.
+void asws_paramCase(const aswsStudy* s, const double p[ASWS_NPARAM], int subject, aswsCase* c,
+                    aswProfile* mj);
 
 // Replay of one case of a run (armsweep case --run OUT --case N): the run's own study, the
 // case as the runner built it, and its stored record, read from a shard that passed the run's

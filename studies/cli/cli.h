@@ -44,6 +44,8 @@ int cmd_info(int argc, char** argv);
 extern const char cmd_info_usage[];
 int cmd_pack(int argc, char** argv);
 extern const char cmd_pack_usage[];
+int cmd_optimize(int argc, char** argv);  // studies/cli/cmd_optimize.c
+extern const char cmd_optimize_usage[];
 int cmd_rank(int argc, char** argv);  // studies/cli/cmd_report.c
 extern const char cmd_rank_usage[];
 int cmd_report(int argc, char** argv);
@@ -85,6 +87,11 @@ int cli_loadSubject(aswModel** out, char* name, size_t name_cap, aswSide* side, 
 // name): quoted and kept from being read as a formula (aswio_csvField).
 void cli_csvColumn(FILE* f, const char* pre, const char* name, const char* post);
 
+// A study loader's failure: its messages to stderr, and the exit code of its status.
+int cli_loadFailed(const aswError* err);
+// The command line as given (before getopt permutes argv), for provenance: "armsweep" and
+// each word shell-quoted, so that it can be pasted back.
+void cli_commandLine(char* buf, size_t cap, int argc, char** argv);
 // Print an error line "armsweep: ..." to stderr.
 void cli_error(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 

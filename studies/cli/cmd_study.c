@@ -65,13 +65,6 @@ const char cmd_pack_usage[] =
     "verified shards only, says so in its root attribute `partial`, and the first line printed\n"
     "says what is missing.\n";
 
-static int loadError(const aswError* err) {
-  fprintf(stderr, "%s\n", err->msg[0] ? err->msg : asw_strerror(err->code));
-  return err->code == ASW_ERR_IO ? CLI_EXIT_IO
-         : err->code == ASW_ERR_NOMEM || err->code == ASW_ERR_INTERNAL ? CLI_EXIT_INTERNAL
-                                                                         : CLI_EXIT_USAGE;
-}
-
 static void printCase(const aswsStudy* s, int64_t i) {
   double p[ASWS_NPARAM];
   int subj;
@@ -141,7 +134,7 @@ int cmd_check(int argc, char** argv) {
   }
   aswsStudy s;
   aswError err;
-  if (asws_loadStudy(&s, path, cli_modelDir(), &err) != ASW_OK) return loadError(&err);
+  if (asws_loadStudy(&s, path, cli_modelDir(), &err) != ASW_OK) return cli_loadFailed(&err);
   static const char* const env[] = {"none", "frames", "binned"};
   printf("study %s: %lld cases (%s)\n", s.name, (long long)s.ncases,
          s.method == ASWS_LHS ? "Latin hypercube" : "cartesian product");
@@ -207,12 +200,7 @@ int cmd_run(int argc, char** argv) {
   // The command line as given (before getopt permutes argv), for provenance: each word
   // shell-quoted, so that it can be pasted back.
   char cmdline[8192];
-  size_t n = 0;
-  cmdline[0] = '\0';
-  for (int i = -1; i < argc && n < sizeof(cmdline) - 2; i++) {
-    if (n) cmdline[n++] = ' ';
-    n += aswio_shellQuote(cmdline + n, sizeof(cmdline) - n, i < 0 ? "armsweep" : argv[i]);
-  }
+  cli_commandLine(cmdline, sizeof(cmdline), argc, argv);
   o.command_line = cmdline;
   optind = 1;
   opterr = 0;
@@ -289,7 +277,7 @@ int cmd_run(int argc, char** argv) {
   aswError err;
   aswStatus st = study ? asws_loadStudy(&s, study, cli_modelDir(), &err)
                        : asws_loadRunStudy(&s, o.out_dir, cli_modelDir(), &err);
-  if (st != ASW_OK) return loadError(&err);
+  if (st != ASW_OK) return cli_loadFailed(&err);
   if (s.model_note[0]) fprintf(stderr, "armsweep: note: %s\n", s.model_note);
   aswsRunReport rep;
   int rc = asws_run(&s, &o, &rep);

@@ -213,3 +213,19 @@ int cli_insideDir(const char* path, const char* dir) {
   const size_t n = strlen(rdir);
   return strncmp(rp, rdir, n) == 0 && (rp[n] == '/' || rp[n] == '\0' || n == 1);
 }
+
+int cli_loadFailed(const aswError* err) {
+  fprintf(stderr, "%s\n", err->msg[0] ? err->msg : asw_strerror(err->code));
+  return err->code == ASW_ERR_IO ? CLI_EXIT_IO
+         : err->code == ASW_ERR_NOMEM || err->code == ASW_ERR_INTERNAL ? CLI_EXIT_INTERNAL
+                                                                         : CLI_EXIT_USAGE;
+}
+
+void cli_commandLine(char* buf, size_t cap, int argc, char** argv) {
+  size_t n = 0;
+  buf[0] = '\0';
+  for (int i = -1; i < argc && n + 2 < cap; i++) {
+    if (n) buf[n++] = ' ';
+    n += aswio_shellQuote(buf + n, cap - n, i < 0 ? "armsweep" : argv[i]);
+  }
+}

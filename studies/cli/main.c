@@ -37,6 +37,8 @@ static const CliCommand commands[] = {
     {"info", "show what a results directory holds and how complete it is", cmd_info_usage,
      cmd_info},
     {"pack", "copy a run's results into one self-contained HDF5 file", cmd_pack_usage, cmd_pack},
+    {"optimize", "find each subject's best cockpit within the study's sweeps (NLopt)",
+     cmd_optimize_usage, cmd_optimize},
     {"rank", "rank the cockpit layouts of a run for each subject", cmd_rank_usage, cmd_rank},
     {"report", "write the assessor report of a run (HTML, or tables as md/csv)", cmd_report_usage,
      cmd_report},
@@ -81,7 +83,8 @@ static int cmd_help(int argc, char** argv) {
 int main(int argc, char** argv) {
   // First of all, before any file is created (cli.h). The commands that stop cleanly poll from
   // the first instruction on, so a signal that arrives before they start is not lost.
-  cli_installSignals(argc > 1 && (strcmp(argv[1], "run") == 0 || strcmp(argv[1], "case") == 0));
+  cli_installSignals(argc > 1 && (strcmp(argv[1], "run") == 0 || strcmp(argv[1], "case") == 0 ||
+                                  strcmp(argv[1], "optimize") == 0));
   if (argc < 2) {
     fputs(main_usage, stderr);
     printCommands(stderr);
