@@ -40,15 +40,16 @@ static int watchLimits(void* user, int i, const aswFrame* fr, const double* clea
 }
 
 // How far a case is from feasible (0 when feasible): the share of its frames that are not
-// solved within the joint ranges, the largest excess over a joint range (rad), the share of its
-// knob path outside the reach envelope, the margin missing (per N m) and the interference
-// depth (per 10 mm). It grows with the distance from the feasible set, so a local algorithm
-// that starts outside is led back in.
+// solved (or, with within_joint_ranges, not solved within the joint ranges, and then the
+// largest excess over a joint range in rad), the share of its knob path outside the reach
+// envelope, the margin missing (per N m) and the interference depth (per 10 mm). It grows with
+// the distance from the feasible set, so a local algorithm that starts outside is led back in.
 static double violation(const aswsOptSpec* o, const aswsOptEval* e, int nframes,
                         const aswsCaseResult* res, double excess) {
-  double v = excess;
+  double v = o->within_joint_ranges ? excess : 0;
   if (nframes > 0 && res) {
-    const int good = res->fstatus[ASW_FRAME_OK] + res->fstatus[ASW_FRAME_OVER_CAPACITY];
+    const int good = res->fstatus[ASW_FRAME_OK] + res->fstatus[ASW_FRAME_OVER_CAPACITY] +
+                     (o->within_joint_ranges ? 0 : res->fstatus[ASW_FRAME_JOINT_LIMIT]);
     v += (double)(nframes - good) / nframes;
   } else {
     v += 1;
@@ -79,11 +80,13 @@ int asws_optEvaluate(const aswsStudy* s, aswData* d, const double p[ASWS_NPARAM]
   e->reach_share = res.reach_share;
   e->clearance = s->clearance && !isnan(res.clearance_min) ? aswu_toMm(res.clearance_min) : nan;
   e->H_peak = res.nsolved > 0 ? res.H_peak : nan;
-  // Constraints (docs/optimize.md): every frame solved within the subject's joint ranges (over
-  // capacity is a demand above 1, which the objective weighs), the knob path within reach, no
-  // interference, and the minimum margin when one is asked for.
+  // Constraints (docs/optimize.md): every frame solved (over capacity is a demand above 1,
+  // which the objective weighs; beyond a joint range only with within_joint_ranges), the knob
+  // path within reach, no interference, and the minimum margin when one is asked for.
   const double f = o->objective == ASWS_OBJ_MARGIN ? -e->margin : e->demand;
-  int ok = (e->status == ASWS_CASE_OK || e->status == ASWS_CASE_OVER_CAPACITY) && isfinite(f);
+  int ok = (e->status == ASWS_CASE_OK || e->status == ASWS_CASE_OVER_CAPACITY ||
+            (e->status == ASWS_CASE_JOINT_LIMIT && !o->within_joint_ranges)) &&
+           isfinite(f);
   const double v = violation(o, e, st == ASW_OK ? c.nframes : 0, st == ASW_OK ? &res : NULL,
                              w.excess);
   ok = ok && v == 0;

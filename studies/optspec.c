@@ -45,6 +45,7 @@ const ysKey asws_optKeys[] = {
     {.name = "variables", .type = YS_SEQ, .flags = YS_MIN | YS_MAX, .min = 1, .max = ASWS_NPARAM,
      .item = &kVarName},
     {.name = "on_grid", .type = YS_BOOL},
+    {.name = "within_joint_ranges", .type = YS_BOOL},
     {.name = "start", .type = YS_MAP, .flags = YS_ANYKEYS, .item = &kStartItem},
     {.name = "global", .type = YS_MAP, .keys = kGlobalKeys},
     {.name = "local", .type = YS_MAP, .keys = kLocalKeys},
@@ -122,6 +123,13 @@ static int checkVariable(ysCtx* c, const aswsStudy* s, int p, struct fy_node* n,
     ys_report(c, ASW_ERR_INVALID, n,
               "'%s': '%s' is not swept (a design variable's bounds are those of its sweep)", where,
               d->name);
+    return 0;
+  }
+  const aswsFactor* f = &s->factors[s->swept[p]];
+  if (!(f->hi > f->lo)) {
+    ys_report(c, ASW_ERR_INVALID, n,
+              "'%s': '%s' has one value (%g %s); a design variable needs a range to search", where,
+              d->name, f->lo, d->unit);
     return 0;
   }
   const int dim = dimOf(s, p);
@@ -277,6 +285,7 @@ void asws_optRead(ysCtx* c, aswsStudy* s, struct fy_node* root,
   o->has_min_margin = ys_has(on, "min_margin_Nm");
   o->min_margin = ys_number(on, "min_margin_Nm", 0);
   o->on_grid = ys_bool(on, "on_grid", false);
+  o->within_joint_ranges = ys_bool(on, "within_joint_ranges", false);
   o->seed = (uint64_t)ys_integer(on, "seed", 0);
   struct fy_node* g = ys_get(on, "global");
   struct fy_node* l = ys_get(on, "local");

@@ -39,6 +39,8 @@ typedef struct aswsOptSpec_ {
   int var[ASWS_NPARAM];        // their parameter indices, in parameter-table order [nvar]
   double lo[ASWS_NPARAM];      // bounds in study units [nvar] (the sweep's smallest and largest)
   double hi[ASWS_NPARAM];
+  int within_joint_ranges;     // a frame beyond the subject's joint ranges makes a case infeasible
+                               // (default: allowed, as the report grades it: AMBER, not RED)
   int on_grid;                 // evaluate only the sweep's levels (the nearest to each point)
   int has_start;               // start of the local stage given
   double start[ASWS_NPARAM];   // [nvar], study units

@@ -28,6 +28,12 @@
   "  knob_angle_deg: {from: -150, to: 0, step: 5}\n"                  \
   "  knob_height_mm: {from: 20, to: 100, step: 5}\n"
 
+// The optimize section's head of the tests on FINE_STUDY: only cases within the joint ranges are
+// feasible. The reference arm exceeds a joint range on four fifths of this grid; the feasible
+// rest has a smooth optimum, the whole grid's lowest demand sits alone in a corner of it (see
+// docs/optimize.md, "What the tests compare").
+#define OPT_HEAD "optimize:\n  within_joint_ranges: true\n"
+
 // The tolerance of the comparison with the grid optimum: half a percent of the capacity in the
 // peak demand (the demand is a ratio to the activation ceiling).
 #define DEMAND_TOL 0.005
@@ -75,8 +81,8 @@ static GridBest gridBest(const aswsStudy* s) {
 }
 
 // The constraints at a point, from the case itself (not from the optimizer's bookkeeping):
-// every frame converged or over capacity, the case status ok or over capacity, the demand as
-// reported.
+// every frame solved (within the joint ranges when the study asks for it), the case status
+// accordingly, the demand as reported.
 static void checkFeasibleCase(const aswsStudy* s, const aswsOptProblem* pb, double demand) {
   aswsCase c;
   aswProfile mj;
@@ -85,10 +91,14 @@ static void checkFeasibleCase(const aswsStudy* s, const aswsOptProblem* pb, doub
   aswsCaseResult res;
   cr_assert_eq(asws_solveCase(&c, d, &res, NULL, NULL, NULL, NULL), ASW_OK);
   asw_freeData(d);
-  cr_expect_eq(res.fstatus[ASW_FRAME_OK] + res.fstatus[ASW_FRAME_OVER_CAPACITY], c.nframes,
-               "frames not solved within the joint ranges at the optimum");
+  const int limits = s->opt.within_joint_ranges;
+  cr_expect_eq(res.fstatus[ASW_FRAME_OK] + res.fstatus[ASW_FRAME_OVER_CAPACITY] +
+                   (limits ? 0 : res.fstatus[ASW_FRAME_JOINT_LIMIT]),
+               c.nframes, "frames not solved at the optimum");
   const int st = asws_resultStatus(c.nframes, &res);
-  cr_expect(st == ASWS_CASE_OK || st == ASWS_CASE_OVER_CAPACITY, "status %d at the optimum", st);
+  cr_expect(st == ASWS_CASE_OK || st == ASWS_CASE_OVER_CAPACITY ||
+                (!limits && st == ASWS_CASE_JOINT_LIMIT),
+            "status %d at the optimum", st);
   cr_expect(res.demand_peak == demand, "demand %.17g at the optimum, %.17g reported",
             res.demand_peak, demand);
   if (s->opt.has_min_margin) {
@@ -135,7 +145,7 @@ Test(optimize, reaches_grid_optimum_with_tenfold_fewer_evaluations, .timeout = 3
   aswsStudy s;
   aswsOptResult r;
   const aswsOptEval* e = optimizeFine(&s, &r,
-                                      "optimize:\n"
+                                      OPT_HEAD
                                       "  on_grid: true\n"
                                       "  global: {algorithm: direct-l, max_evaluations: 30}\n"
                                       "  local: {algorithm: bobyqa, max_evaluations: 15, "
@@ -156,7 +166,7 @@ Test(optimize, reaches_grid_optimum_with_tenfold_fewer_evaluations, .timeout = 3
   finish(&s, &r);
 
   // The continuous box: the default algorithms and starts, budgets within a tenth of the grid.
-  e = optimizeFine(&s, &r, "optimize:\n  global: {max_evaluations: 30}\n  local: {max_evaluations: 10}\n",
+  e = optimizeFine(&s, &r, OPT_HEAD "  global: {max_evaluations: 30}\n  local: {max_evaluations: 10}\n",
                    2);
   cr_log_info("continuous optimum %.6f at %g deg, %g mm in %lld evaluations", e->demand, e->x[0],
               e->x[1], (long long)r.problems[0].evaluations);
@@ -172,7 +182,7 @@ Test(optimize, margin_constraint_holds, .timeout = 300) {
   aswsStudy s;
   aswsOptResult r;
   const aswsOptEval* e = optimizeFine(&s, &r,
-                                      "optimize:\n"
+                                      OPT_HEAD
                                       "  objective: margin\n"
                                       "  min_margin_Nm: 20\n"
                                       "  global: {max_evaluations: 25}\n"
@@ -206,13 +216,14 @@ Test(optimize, infeasible_start_is_handled, .timeout = 300) {
   p[ASWS_P_KNOB_HEIGHT] = 20;
   aswsOptEval e0;
   memset(&e0, 0, sizeof(e0));
+  s.opt.within_joint_ranges = 1;
   cr_assert_eq(asws_optEvaluate(&s, d, p, subj, NULL, &e0), 0);
   asw_freeData(d);
   cr_assert(!e0.feasible, "the start is feasible (status %d): the test shows nothing", e0.status);
   asws_freeStudy(&s);
   aswsOptResult r;
   const aswsOptEval* e = optimizeFine(&s, &r,
-                                      "optimize:\n"
+                                      OPT_HEAD
                                       "  start: {knob_angle_deg: 0, knob_height_mm: 20}\n"
                                       "  global: {algorithm: none}\n"
                                       "  local: {algorithm: bobyqa, max_evaluations: 40, "
