@@ -2,7 +2,7 @@
 // table; none of them is a test (nothing here fails on a slow machine).
 //
 // build/bench [NAME ...] runs only the named benchmarks (posture, pipeline, qp, geometry,
-// studies); without names it runs all of them.
+// studies, optimize); without names it runs all of them.
 #include <stdio.h>
 #include <string.h>
 
@@ -12,6 +12,7 @@ void bench_pipeline(void);
 __attribute__((weak)) void bench_qp(void);
 __attribute__((weak)) void bench_studies(void);
 __attribute__((weak)) void bench_geometry(void);
+__attribute__((weak)) void bench_optimize(void);
 
 static int wanted(int argc, char** argv, const char* name) {
   if (argc < 2) return 1;
@@ -29,7 +30,8 @@ static const struct {
                 {"pipeline", bench_pipeline},
                 {"qp", bench_qp},
                 {"geometry", bench_geometry},
-                {"studies", bench_studies}};
+                {"studies", bench_studies},
+                {"optimize", bench_optimize}};
 enum { NBENCH = sizeof(kBenches) / sizeof(kBenches[0]) };
 
 int main(int argc, char** argv) {
@@ -37,7 +39,7 @@ int main(int argc, char** argv) {
     int ok = 0;
     for (int k = 0; k < NBENCH; k++) ok |= !strcmp(argv[i], kBenches[k].name);
     if (!ok) {
-      fprintf(stderr, "bench: unknown benchmark '%s' (posture, pipeline, qp, geometry, studies)\n",
+      fprintf(stderr, "bench: unknown benchmark '%s' (posture, pipeline, qp, geometry, studies, optimize)\n",
               argv[i]);
       return 2;
     }

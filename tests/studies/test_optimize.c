@@ -177,12 +177,12 @@ Test(optimize, reaches_grid_optimum_with_tenfold_fewer_evaluations, .timeout = 3
 }
 
 // A minimum margin the optimum must keep: it holds at the optimum found, and no evaluation that
-// breaks it is counted feasible.
+// breaks it is counted feasible (joint ranges allowed, so that the margin alone decides).
 Test(optimize, margin_constraint_holds, .timeout = 300) {
   aswsStudy s;
   aswsOptResult r;
   const aswsOptEval* e = optimizeFine(&s, &r,
-                                      OPT_HEAD
+                                      "optimize:\n"
                                       "  objective: margin\n"
                                       "  min_margin_Nm: 20\n"
                                       "  global: {max_evaluations: 25}\n"
