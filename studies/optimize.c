@@ -87,8 +87,8 @@ int asws_optEvaluate(const aswsStudy* s, aswData* d, const double p[ASWS_NPARAM]
   int ok = (e->status == ASWS_CASE_OK || e->status == ASWS_CASE_OVER_CAPACITY ||
             (e->status == ASWS_CASE_JOINT_LIMIT && !o->within_joint_ranges)) &&
            isfinite(f);
-  const double v = violation(o, e, st == ASW_OK ? c.nframes : 0, st == ASW_OK ? &res : NULL,
-                             w.excess);
+  const double v =
+      violation(o, e, st == ASW_OK ? c.nframes : 0, st == ASW_OK ? &res : NULL, w.excess);
   ok = ok && v == 0;
   e->feasible = ok;
   e->value = ok ? f : ASWS_OPT_PENALTY + fmin(v, ASWS_OPT_PENALTY);
@@ -109,7 +109,8 @@ void asws_optProblem(const aswsStudy* s, int j, double p[ASWS_NPARAM], int* subj
       const aswsDim* dm = &s->dims[d];
       int design = 0;
       for (int k = 0; k < dm->nf; k++) {
-        for (int i = 0; i < o->nvar; i++) design |= s->factors[dm->factor[k]].param == o->var[i];
+        for (int i = 0; i < o->nvar; i++)
+          design |= s->factors[dm->factor[k]].param == o->var[i];
       }
       if (!design) {
         idx += (rest % dm->n) * stride;
@@ -122,7 +123,8 @@ void asws_optProblem(const aswsStudy* s, int j, double p[ASWS_NPARAM], int* subj
     memcpy(p, s->fixed, sizeof(double) * ASWS_NPARAM);
     subj = j;
   }
-  for (int i = 0; i < o->nvar; i++) p[o->var[i]] = o->start[i];
+  for (int i = 0; i < o->nvar; i++)
+    p[o->var[i]] = o->start[i];
   *subject = subj;
 }
 
@@ -151,10 +153,10 @@ typedef struct Ctx_ {
   const aswsOptSpec* o;
   double* levels[ASWS_NPARAM];  // sorted distinct levels of each design variable (grid)
   int nlev[ASWS_NPARAM];
-  aswsOptReplay* replay;        // the evaluations of an earlier session (NULL: none)
-  aswsOptLog* log;              // where finished evaluations are appended (NULL: nowhere)
+  aswsOptReplay* replay;  // the evaluations of an earlier session (NULL: none)
+  aswsOptLog* log;        // where finished evaluations are appended (NULL: nowhere)
   const volatile sig_atomic_t* stop;
-  int error;                    // exit code of the first failure (0: none)
+  int error;  // exit code of the first failure (0: none)
   char msg[1024];
   int64_t computed, replayed;
 } Ctx;
@@ -166,8 +168,8 @@ typedef struct Run_ {
   double p[ASWS_NPARAM];
   aswData* d;
   nlopt_opt opt;
-  Evals h;                 // this run's evaluations, in call order
-  const Evals* prior;      // evaluations of the problem's earlier stages (cache), nullable
+  Evals h;             // this run's evaluations, in call order
+  const Evals* prior;  // evaluations of the problem's earlier stages (cache), nullable
   int budget;
   int halted;              // stopped by a signal or a failure
   double u0[ASWS_NPARAM];  // start (unit cube)
@@ -196,7 +198,10 @@ static void designValues(const Ctx* X, const double* u, double* x) {
       int lo = 0, hi = X->nlev[i] - 1;
       while (hi - lo > 1) {
         int mid = (lo + hi) / 2;
-        if (L[mid] <= v) lo = mid; else hi = mid;
+        if (L[mid] <= v)
+          lo = mid;
+        else
+          hi = mid;
       }
       v = v - L[lo] <= L[hi] - v ? L[lo] : L[hi];
     }
@@ -257,7 +262,8 @@ static double evaluate(Run* r, const double* u) {
     } else {
       double p[ASWS_NPARAM];
       memcpy(p, r->p, sizeof(p));
-      for (int i = 0; i < o->nvar; i++) p[o->var[i]] = e.x[i];
+      for (int i = 0; i < o->nvar; i++)
+        p[o->var[i]] = e.x[i];
       if (asws_optEvaluate(X->s, r->d, p, r->subject, X->stop, &e) != 0) {
         r->halted = 1;
         return (double)NAN;
@@ -348,7 +354,8 @@ static void runGrid(Run* r, const aswsOptEval* from) {
   int lev[ASWS_NPARAM];
   for (int i = 0; i < o->nvar; i++) {
     lev[i] = 0;
-    while (lev[i] + 1 < X->nlev[i] && X->levels[i][lev[i]] < from->x[i]) lev[i]++;
+    while (lev[i] + 1 < X->nlev[i] && X->levels[i][lev[i]] < from->x[i])
+      lev[i]++;
   }
   r->out.nlopt_result = 1;
   for (int moved = 1; moved;) {
@@ -409,13 +416,15 @@ static int chooseStarts(const Ctx* X, int problem, const Evals* g, double u0[][A
   if (g && g->n > 0) {
     const aswsOptEval** order = malloc((size_t)g->n * sizeof(*order));
     if (!order) return -1;
-    for (int64_t k = 0; k < g->n; k++) order[k] = &g->v[k];
+    for (int64_t k = 0; k < g->n; k++)
+      order[k] = &g->v[k];
     qsort(order, (size_t)g->n, sizeof(*order), cmpValue);
     for (int64_t k = 0; k < g->n && ns < o->starts; k++) {
       int apart = 1;
       for (int j = 0; j < ns && apart; j++) {
         double dmax = 0;
-        for (int i = 0; i < o->nvar; i++) dmax = fmax(dmax, fabs(order[k]->u[i] - u0[j][i]));
+        for (int i = 0; i < o->nvar; i++)
+          dmax = fmax(dmax, fabs(order[k]->u[i] - u0[j][i]));
         apart = dmax >= 0.1;
       }
       if (apart) memcpy(u0[ns++], order[k]->u, sizeof(double) * (size_t)o->nvar);
@@ -529,7 +538,8 @@ static double nowS(void) {
 static int assemble(const Ctx* X, Evals* per, aswsOptResult* r) {
   const aswsOptSpec* o = X->o;
   int64_t total = 0;
-  for (int j = 0; j < r->nproblems; j++) total += per[j].n;
+  for (int j = 0; j < r->nproblems; j++)
+    total += per[j].n;
   r->history = malloc(sizeof(aswsOptEval) * (size_t)(total > 0 ? total : 1));
   if (!r->history) return -1;
   r->neval = 0;
@@ -550,7 +560,8 @@ static int assemble(const Ctx* X, Evals* per, aswsOptResult* r) {
     }
     (void)first;
     if (pb->best >= 0) {
-      for (int i = 0; i < o->nvar; i++) pb->p[o->var[i]] = r->history[pb->best].x[i];
+      for (int i = 0; i < o->nvar; i++)
+        pb->p[o->var[i]] = r->history[pb->best].x[i];
     }
   }
   return 0;
@@ -577,7 +588,8 @@ static int searchAll(Ctx* X, int threads, aswsOptResult* res, Evals* per) {
       for (int j = 0; j < np; j++) {
         runInit(&runs[n], X, j, stage, 0);
         runs[n].budget = o->global_maxeval;
-        for (int i = 0; i < o->nvar; i++) runs[n].u0[i] = 0.5;
+        for (int i = 0; i < o->nvar; i++)
+          runs[n].u0[i] = 0.5;
         n++;
       }
     } else if (stage == ASWS_STAGE_LOCAL && o->local != ASWS_LOCAL_NONE) {
@@ -602,9 +614,10 @@ static int searchAll(Ctx* X, int threads, aswsOptResult* res, Evals* per) {
       }
     }
     if (n == 0) continue;
-    runAll(X, runs, n, threads, stage == ASWS_STAGE_GLOBAL  ? globalBody
-                                : stage == ASWS_STAGE_LOCAL ? localBody
-                                                            : gridBody);
+    runAll(X, runs, n, threads,
+           stage == ASWS_STAGE_GLOBAL  ? globalBody
+           : stage == ASWS_STAGE_LOCAL ? localBody
+                                       : gridBody);
     // In run order (problem, then start): the lists stay in key order.
     for (int k = 0; k < n; k++) {
       if (!X->error && gather(&per[runs[k].problem], &runs[k]) != 0) fail(X, 4, "out of memory");
@@ -639,8 +652,7 @@ int asws_optimize(const aswsStudy* s, const aswsOptOptions* o, aswsOptResult* r)
     rc = 4;
   }
   if (rc == 0 && o->out_dir) {
-    rc = asws_optOpenDir(s, o->out_dir, o->command_line, &X.replay, &X.log, r->msg,
-                         sizeof(r->msg));
+    rc = asws_optOpenDir(s, o->out_dir, o->command_line, &X.replay, &X.log, r->msg, sizeof(r->msg));
   }
   if (rc == 0) {
     searchAll(&X, threads, r, per);
@@ -669,9 +681,11 @@ int asws_optimize(const aswsStudy* s, const aswsOptOptions* o, aswsOptResult* r)
   }
   asws_optReplayFree(X.replay);
   asws_optLogClose(X.log);
-  for (int j = 0; per && j < r->nproblems; j++) free(per[j].v);
+  for (int j = 0; per && j < r->nproblems; j++)
+    free(per[j].v);
   free(per);
-  for (int i = 0; i < ASWS_NPARAM; i++) free(X.levels[i]);
+  for (int i = 0; i < ASWS_NPARAM; i++)
+    free(X.levels[i]);
   r->wall_s = nowS() - t0;
   return rc;
 }

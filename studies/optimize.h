@@ -35,51 +35,51 @@ enum { ASWS_STAGE_GLOBAL = 0, ASWS_STAGE_LOCAL = 1, ASWS_STAGE_GRID = 2 };
 // One evaluation: where the algorithm asked, what was computed there, what it was told.
 typedef struct aswsOptEval_ {
   int32_t problem, stage, start, seq;  // key: problem, stage, run of the stage, call of the run
-  double u[ASWS_NPARAM];   // the point in the unit cube of the bounds [nvar]
-  double x[ASWS_NPARAM];   // the design values evaluated, study units [nvar] (levels on a grid)
-  double value;            // what the algorithm was given (finite)
-  int32_t status;          // case status (ASWS_CASE_*)
-  int32_t feasible;        // every constraint holds (docs/optimize.md, "Constraints")
-  int32_t cached;          // the same design values were evaluated before in this problem
-  double demand;           // peak demand over the turn (NaN: no solved frame with loads)
-  double margin;           // smallest capacity margin [N m] (NaN: none)
-  double reach_share;      // share of the knob path in the reach envelope (NaN: not checked)
-  double clearance;        // smallest arm-cockpit clearance [mm] (NaN: no cockpit mesh)
-  double H_peak;           // peak ergonomic index
+  double u[ASWS_NPARAM];               // the point in the unit cube of the bounds [nvar]
+  double x[ASWS_NPARAM];  // the design values evaluated, study units [nvar] (levels on a grid)
+  double value;           // what the algorithm was given (finite)
+  int32_t status;         // case status (ASWS_CASE_*)
+  int32_t feasible;       // every constraint holds (docs/optimize.md, "Constraints")
+  int32_t cached;         // the same design values were evaluated before in this problem
+  double demand;          // peak demand over the turn (NaN: no solved frame with loads)
+  double margin;          // smallest capacity margin [N m] (NaN: none)
+  double reach_share;     // share of the knob path in the reach envelope (NaN: not checked)
+  double clearance;       // smallest arm-cockpit clearance [mm] (NaN: no cockpit mesh)
+  double H_peak;          // peak ergonomic index
 } aswsOptEval;
 
 // One run of an algorithm (a global stage, a local run, a grid search) and how it ended.
 typedef struct aswsOptRun_ {
   int32_t problem, stage, start;
-  int32_t nlopt_result;    // nlopt_result of the run (grid search: 1 done, 5 budget spent)
+  int32_t nlopt_result;  // nlopt_result of the run (grid search: 1 done, 5 budget spent)
   int32_t evaluations;
-  double best;             // smallest value of the run
+  double best;  // smallest value of the run
 } aswsOptRun;
 
 typedef struct aswsOptProblem_ {
   int subject;
-  double p[ASWS_NPARAM];   // every parameter; the design variables at the optimum
-  int64_t best;            // index into the history of the optimum (-1: no feasible point)
-  int64_t evaluations;     // evaluations computed for the problem (cache hits not counted)
+  double p[ASWS_NPARAM];  // every parameter; the design variables at the optimum
+  int64_t best;           // index into the history of the optimum (-1: no feasible point)
+  int64_t evaluations;    // evaluations computed for the problem (cache hits not counted)
 } aswsOptProblem;
 
 typedef struct aswsOptResult_ {
   int nproblems;
-  aswsOptProblem* problems;   // [nproblems]
+  aswsOptProblem* problems;  // [nproblems]
   int64_t neval;
-  aswsOptEval* history;       // in key order: problem, stage, start, seq
+  aswsOptEval* history;  // in key order: problem, stage, start, seq
   int nruns;
   aswsOptRun* runs;
-  int64_t computed;           // evaluations computed in this session
-  int64_t replayed;           // evaluations taken from OUT/evaluations.jsonl
+  int64_t computed;  // evaluations computed in this session
+  int64_t replayed;  // evaluations taken from OUT/evaluations.jsonl
   double wall_s;
-  int signal;                 // the signal that stopped it (0: none)
-  char msg[1024];             // the error (exit code != 0, 3)
+  int signal;      // the signal that stopped it (0: none)
+  char msg[1024];  // the error (exit code != 0, 3)
 } aswsOptResult;
 
 typedef struct aswsOptOptions_ {
-  const char* out_dir;        // run directory (NULL: nothing is written, nothing replayed)
-  int threads;                // <= 0: all cores
+  const char* out_dir;  // run directory (NULL: nothing is written, nothing replayed)
+  int threads;          // <= 0: all cores
   // Nullable: set by the caller's signal handler; evaluations in flight are dropped (the
   // appended ones stay), nothing else is written, exit 128 + signal.
   const volatile sig_atomic_t* stop;

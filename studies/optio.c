@@ -156,21 +156,36 @@ static const char* parseLine(const aswsStudy* s, const char* t, size_t n, aswsOp
   memset(e, 0, sizeof(*e));
   const char* bad = NULL;
   int32_t v32 = 0;
-  if (intField(j, "p", 0, o->nproblems - 1, &e->problem)) bad = "p";
-  else if (intField(j, "s", 0, ASWS_STAGE_GRID, &e->stage)) bad = "s";
-  else if (intField(j, "k", 0, ASWS_OPT_MAXSTARTS, &e->start)) bad = "k";
-  else if (intField(j, "n", 0, ASWS_OPT_MAXEVAL, &e->seq)) bad = "n";
-  else if (vecField(j, "u", o->nvar, e->u)) bad = "u";
-  else if (vecField(j, "x", o->nvar, e->x)) bad = "x";
-  else if (numField(j, "v", &e->value) || isnan(e->value)) bad = "v";
-  else if (intField(j, "st", 0, ASWS_NCASE_STATUS - 1, &e->status)) bad = "st";
-  else if (intField(j, "fe", 0, 1, &e->feasible)) bad = "fe";
-  else if (intField(j, "c", 0, 1, &v32)) bad = "c";
-  else if (numField(j, "d", &e->demand)) bad = "d";
-  else if (numField(j, "m", &e->margin)) bad = "m";
-  else if (numField(j, "r", &e->reach_share)) bad = "r";
-  else if (numField(j, "cl", &e->clearance)) bad = "cl";
-  else if (numField(j, "h", &e->H_peak)) bad = "h";
+  if (intField(j, "p", 0, o->nproblems - 1, &e->problem))
+    bad = "p";
+  else if (intField(j, "s", 0, ASWS_STAGE_GRID, &e->stage))
+    bad = "s";
+  else if (intField(j, "k", 0, ASWS_OPT_MAXSTARTS, &e->start))
+    bad = "k";
+  else if (intField(j, "n", 0, ASWS_OPT_MAXEVAL, &e->seq))
+    bad = "n";
+  else if (vecField(j, "u", o->nvar, e->u))
+    bad = "u";
+  else if (vecField(j, "x", o->nvar, e->x))
+    bad = "x";
+  else if (numField(j, "v", &e->value) || isnan(e->value))
+    bad = "v";
+  else if (intField(j, "st", 0, ASWS_NCASE_STATUS - 1, &e->status))
+    bad = "st";
+  else if (intField(j, "fe", 0, 1, &e->feasible))
+    bad = "fe";
+  else if (intField(j, "c", 0, 1, &v32))
+    bad = "c";
+  else if (numField(j, "d", &e->demand))
+    bad = "d";
+  else if (numField(j, "m", &e->margin))
+    bad = "m";
+  else if (numField(j, "r", &e->reach_share))
+    bad = "r";
+  else if (numField(j, "cl", &e->clearance))
+    bad = "cl";
+  else if (numField(j, "h", &e->H_peak))
+    bad = "h";
   e->cached = v32;
   cJSON_Delete(j);
   return bad;
@@ -188,24 +203,24 @@ static int cutTail(const char* path, size_t keep, char* msg, size_t cap) {
   return 0;
 }
 
-static int readLog(const aswsStudy* s, const char* path, aswsOptReplay* r, char* msg,
-                   size_t cap) {
+static int readLog(const aswsStudy* s, const char* path, aswsOptReplay* r, char* msg, size_t cap) {
   struct stat st;
   if (lstat(path, &st) != 0 && errno == ENOENT) return 0;
   char* buf = NULL;
   size_t len = 0;
-  if (aswio_readInput(&buf, &len, path, MAX_LOG_BYTES, "evaluations file", msg, cap) !=
-      ASWIO_OK) {
+  if (aswio_readInput(&buf, &len, path, MAX_LOG_BYTES, "evaluations file", msg, cap) != ASWIO_OK) {
     return 2;
   }
   size_t end = len;
-  while (end > 0 && buf[end - 1] != '\n') end--;
+  while (end > 0 && buf[end - 1] != '\n')
+    end--;
   if (end < len && cutTail(path, end, msg, cap) != 0) {
     free(buf);
     return 2;
   }
   int64_t lines = 0;
-  for (size_t k = 0; k < end; k++) lines += buf[k] == '\n';
+  for (size_t k = 0; k < end; k++)
+    lines += buf[k] == '\n';
   if (lines > ASWS_OPT_MAXTOTAL) {
     snprintf(msg, cap, "%s: %lld lines, more than this study's evaluations can be", path,
              (long long)lines);
@@ -327,7 +342,8 @@ static int writeManifest(const aswsStudy* s, const char* path, const char* cmd, 
            cJSON_AddStringToObject(j, "git", asw_gitrev()) &&
            cJSON_AddStringToObject(j, "created_utc", now) &&
            cJSON_AddStringToObject(j, "command_line", cmd ? cmd : "");
-  for (int k = 0; k < 4 && ok; k++) ok = cJSON_AddStringToObject(j, kManifestKeys[k][0], v[k]) != NULL;
+  for (int k = 0; k < 4 && ok; k++)
+    ok = cJSON_AddStringToObject(j, kManifestKeys[k][0], v[k]) != NULL;
   char* text = ok ? cJSON_Print(j) : NULL;
   cJSON_Delete(j);
   if (!text) {
@@ -481,13 +497,16 @@ static int writeOptimum(hid_t f, const aswsStudy* s, const aswsOptResult* r) {
   int32_t* iv = malloc(sizeof(int32_t) * (size_t)(np > 0 ? np : 1));
   int64_t* lv = malloc(sizeof(int64_t) * (size_t)(np > 0 ? np : 1));
   int rc = g >= 0 && v && iv && lv ? 0 : -1;
-  for (int j = 0; j < np && rc == 0; j++) iv[j] = r->problems[j].subject;
+  for (int j = 0; j < np && rc == 0; j++)
+    iv[j] = r->problems[j].subject;
   if (rc == 0) rc |= i32(g, "subject", iv, np, "subject profile (index into /subjects/name)");
   for (int p = 0; p < ASWS_NPARAM && rc == 0; p++) {
     const aswsParamDef* d = asws_paramDef(p);
-    for (int j = 0; j < np; j++) v[j] = r->problems[j].p[p];
+    for (int j = 0; j < np; j++)
+      v[j] = r->problems[j].p[p];
     rc |= f64(g, d->name, v, np, d->unit, d->desc);
   }
+
   // The metrics of each problem's optimum (NaN and status 0 where none was feasible).
   static const struct {
     const char* name;
@@ -499,14 +518,14 @@ static int writeOptimum(hid_t f, const aswsStudy* s, const aswsOptResult* r) {
             {"clearance_min_mm", "mm", "smallest arm-cockpit clearance at the optimum"},
             {"H_peak", "1", "peak ergonomic index at the optimum"},
             {"objective", "1", "the objective at the optimum (demand, or minus the margin)"}};
+
   const double nan = (double)NAN;
   for (int m = 0; m < 6 && rc == 0; m++) {
     for (int j = 0; j < np; j++) {
       const int64_t b = r->problems[j].best;
       const aswsOptEval* e = b >= 0 ? &r->history[b] : NULL;
-      const double vals[6] = {e ? e->demand : nan, e ? e->margin : nan,
-                              e ? e->reach_share : nan, e ? e->clearance : nan,
-                              e ? e->H_peak : nan, e ? e->value : nan};
+      const double vals[6] = {e ? e->demand : nan,    e ? e->margin : nan, e ? e->reach_share : nan,
+                              e ? e->clearance : nan, e ? e->H_peak : nan, e ? e->value : nan};
       v[j] = vals[m];
     }
     rc |= f64(g, kM[m].name, v, np, kM[m].units, kM[m].long_name);
@@ -515,15 +534,17 @@ static int writeOptimum(hid_t f, const aswsStudy* s, const aswsOptResult* r) {
     iv[j] = r->problems[j].best >= 0 ? r->history[r->problems[j].best].status : 0;
   }
   if (rc == 0) rc |= i32(g, "status", iv, np, "case status at the optimum (0: none feasible)");
-  for (int j = 0; j < np && rc == 0; j++) lv[j] = r->problems[j].best;
+  for (int j = 0; j < np && rc == 0; j++)
+    lv[j] = r->problems[j].best;
   if (rc == 0) {
-    rc |= asws_h5WriteNumbers1(g, "history_index", H5T_STD_I64LE, H5T_NATIVE_INT64, (hsize_t)np,
-                               lv, "1", "row of the optimum in /history (-1: none feasible)");
+    rc |= asws_h5WriteNumbers1(g, "history_index", H5T_STD_I64LE, H5T_NATIVE_INT64, (hsize_t)np, lv,
+                               "1", "row of the optimum in /history (-1: none feasible)");
   }
-  for (int j = 0; j < np && rc == 0; j++) lv[j] = r->problems[j].evaluations;
+  for (int j = 0; j < np && rc == 0; j++)
+    lv[j] = r->problems[j].evaluations;
   if (rc == 0) {
-    rc |= asws_h5WriteNumbers1(g, "evaluations", H5T_STD_I64LE, H5T_NATIVE_INT64, (hsize_t)np,
-                               lv, "1", "cases computed for the problem (repeats not counted)");
+    rc |= asws_h5WriteNumbers1(g, "evaluations", H5T_STD_I64LE, H5T_NATIVE_INT64, (hsize_t)np, lv,
+                               "1", "cases computed for the problem (repeats not counted)");
   }
   (void)s;
   free(v);
@@ -546,9 +567,11 @@ static int writeHistory(hid_t f, const aswsStudy* s, const aswsOptResult* r) {
       {"start", EV(start), 0, "1", "run of the stage (local start)"},
       {"status", EV(status), 0, "1", "case status (as /cases/status)"},
       {"feasible", EV(feasible), 0, "1", "1: every constraint holds"},
-      {"repeat", EV(cached), 0, "1", "1: the same design values were evaluated before (not computed)"},
-      {"value", EV(value), 1, "1", "what the algorithm was given: the objective, or the penalty "
-                                   "1e4 plus the violation for an infeasible case"},
+      {"repeat", EV(cached), 0, "1",
+       "1: the same design values were evaluated before (not computed)"},
+      {"value", EV(value), 1, "1",
+       "what the algorithm was given: the objective, or the penalty "
+       "1e4 plus the violation for an infeasible case"},
       {"demand_peak", EV(demand), 1, "1", "peak demand over the turn"},
       {"margin_min_Nm", EV(margin), 1, "N*m", "smallest steering-capacity margin"},
       {"reach_share", EV(reach_share), 1, "1", "share of the knob path within reach"},
@@ -580,15 +603,15 @@ static int writeHistory(hid_t f, const aswsStudy* s, const aswsOptResult* r) {
 }
 
 #define RUN(f) offsetof(aswsOptRun, f)
+
 static int writeRuns(hid_t f, const aswsOptResult* r) {
-  static const Col cols[] = {
-      {"problem", RUN(problem), 0, "1", "problem"},
-      {"stage", RUN(stage), 0, "1", kStageNote},
-      {"start", RUN(start), 0, "1", "run of the stage"},
-      {"result", RUN(nlopt_result), 0, "1",
-       "how the run ended: nlopt_result (grid: 1 done, 5 budget spent)"},
-      {"evaluations", RUN(evaluations), 0, "1", "calls of the objective"},
-      {"best_value", RUN(best), 1, "1", "smallest value the run saw"}};
+  static const Col cols[] = {{"problem", RUN(problem), 0, "1", "problem"},
+                             {"stage", RUN(stage), 0, "1", kStageNote},
+                             {"start", RUN(start), 0, "1", "run of the stage"},
+                             {"result", RUN(nlopt_result), 0, "1",
+                              "how the run ended: nlopt_result (grid: 1 done, 5 budget spent)"},
+                             {"evaluations", RUN(evaluations), 0, "1", "calls of the objective"},
+                             {"best_value", RUN(best), 1, "1", "smallest value the run saw"}};
   hid_t g = H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   int rc = g >= 0 ? writeColumns(g, r->runs, sizeof(*r->runs), r->nruns, cols, 6) : -1;
   if (g >= 0) H5Gclose(g);
@@ -616,7 +639,8 @@ static int writeRoot(hid_t f, const aswsStudy* s, const aswsOptResult* r, const 
   rc |= asws_h5AttrStr(f, "command_line", cmd ? cmd : "");
   rc |= asws_h5AttrStr(f, "written_utc", now);
   const char* names[ASWS_MAXSUBJECT];
-  for (int i = 0; i < s->nsubjects; i++) names[i] = s->subjects[i].name;
+  for (int i = 0; i < s->nsubjects; i++)
+    names[i] = s->subjects[i].name;
   hid_t g = H5Gcreate2(f, "subjects", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   rc |= g >= 0 ? writeStrings(g, "name", names, (hsize_t)s->nsubjects, "subject profile") : -1;
   if (g >= 0) H5Gclose(g);
@@ -629,7 +653,9 @@ int asws_optWriteH5(const aswsStudy* s, const aswsOptResult* r, const char* path
   snprintf(tmp, sizeof(tmp), "%s.tmp", path);
   if (aswio_tmpPrepare(tmp, msg, cap) != ASWIO_OK) return -1;
   hid_t f = -1;
-  H5E_BEGIN_TRY { f = H5Fcreate(tmp, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT); }
+  H5E_BEGIN_TRY {
+    f = H5Fcreate(tmp, H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
+  }
   H5E_END_TRY;
   if (f < 0) {
     snprintf(msg, cap, "cannot create '%s'", tmp);

@@ -13,36 +13,78 @@
 
 #include "study.h"
 
+// The parameters' names, sections and units from schema.h (the loader's own table is in
+// study.c, which calls this file: reading them here keeps the files free of a call cycle).
+typedef struct ParamRow_ {
+  const char* name;
+  int section;
+  const char* unit;
+} ParamRow;
+#define OPT_PARAM_ROW_(id, nm, ky, sec, un, lo, hi, desc, plain, punit, dec) {nm, sec, un},
+static const ParamRow kParam[ASWS_NPARAM] = {ASWS_PARAM_LIST(OPT_PARAM_ROW_)};
+#undef OPT_PARAM_ROW_
+
+static int paramIndex(const char* name) {
+  for (int p = 0; p < ASWS_NPARAM; p++) {
+    if (strcmp(kParam[p].name, name) == 0) return p;
+  }
+  return -1;
+}
+
 static const char* const kObjectiveValues[] = {"demand", "margin", NULL};
 static const char* const kGlobalValues[] = {"none", "direct-l", "crs2", NULL};
 static const char* const kLocalValues[] = {"none", "bobyqa", "cobyla", "subplex", NULL};
 
-static const ysKey kVarName = {.name = "design variable", .type = YS_STRING,
-                               .flags = YS_MIN | YS_MAX, .min = 1, .max = 63};
+static const ysKey kVarName = {
+    .name = "design variable", .type = YS_STRING, .flags = YS_MIN | YS_MAX, .min = 1, .max = 63};
 static const ysKey kStartItem = {.name = "start value", .type = YS_NUMBER};
-static const ysKey kGlobalKeys[] = {
-    {.name = "algorithm", .type = YS_ENUM, .values = kGlobalValues},
-    {.name = "max_evaluations", .type = YS_INTEGER, .flags = YS_MIN | YS_MAX, .min = 1,
-     .max = ASWS_OPT_MAXEVAL},
-    {0}};
+static const ysKey kGlobalKeys[] = {{.name = "algorithm", .type = YS_ENUM, .values = kGlobalValues},
+                                    {.name = "max_evaluations",
+                                     .type = YS_INTEGER,
+                                     .flags = YS_MIN | YS_MAX,
+                                     .min = 1,
+                                     .max = ASWS_OPT_MAXEVAL},
+                                    {0}};
 static const ysKey kLocalKeys[] = {
     {.name = "algorithm", .type = YS_ENUM, .values = kLocalValues},
-    {.name = "max_evaluations", .type = YS_INTEGER, .flags = YS_MIN | YS_MAX, .min = 1,
+    {.name = "max_evaluations",
+     .type = YS_INTEGER,
+     .flags = YS_MIN | YS_MAX,
+     .min = 1,
      .max = ASWS_OPT_MAXEVAL},
-    {.name = "starts", .type = YS_INTEGER, .flags = YS_MIN | YS_MAX, .min = 1,
+    {.name = "starts",
+     .type = YS_INTEGER,
+     .flags = YS_MIN | YS_MAX,
+     .min = 1,
      .max = ASWS_OPT_MAXSTARTS},
-    {.name = "xtol", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX, .min = 0, .max = 1,
+    {.name = "xtol",
+     .type = YS_NUMBER,
+     .flags = YS_MIN_EXCL | YS_MAX,
+     .min = 0,
+     .max = 1,
      .unit = "-"},
     {.name = "ftol", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = 0, .max = 1000},
-    {.name = "initial_step", .type = YS_NUMBER, .flags = YS_MIN_EXCL | YS_MAX, .min = 0,
-     .max = 1, .unit = "-"},
+    {.name = "initial_step",
+     .type = YS_NUMBER,
+     .flags = YS_MIN_EXCL | YS_MAX,
+     .min = 0,
+     .max = 1,
+     .unit = "-"},
     {.name = "grid_polish", .type = YS_BOOL},
     {0}};
 const ysKey asws_optKeys[] = {
     {.name = "objective", .type = YS_ENUM, .values = kObjectiveValues},
-    {.name = "min_margin_Nm", .type = YS_NUMBER, .flags = YS_MIN | YS_MAX, .min = -200,
-     .max = 200, .unit = "N*m"},
-    {.name = "variables", .type = YS_SEQ, .flags = YS_MIN | YS_MAX, .min = 1, .max = ASWS_NPARAM,
+    {.name = "min_margin_Nm",
+     .type = YS_NUMBER,
+     .flags = YS_MIN | YS_MAX,
+     .min = -200,
+     .max = 200,
+     .unit = "N*m"},
+    {.name = "variables",
+     .type = YS_SEQ,
+     .flags = YS_MIN | YS_MAX,
+     .min = 1,
+     .max = ASWS_NPARAM,
      .item = &kVarName},
     {.name = "on_grid", .type = YS_BOOL},
     {.name = "within_joint_ranges", .type = YS_BOOL},
@@ -87,10 +129,11 @@ static int paramOf(ysCtx* c, struct fy_node* n, const char* where) {
   if (!t || len >= sizeof(name)) return -1;
   memcpy(name, t, len);
   name[len] = '\0';
-  int p = asws_paramIndex(name);
+  int p = paramIndex(name);
   if (p < 0) {
     const char* all[ASWS_NPARAM];
-    for (int i = 0; i < ASWS_NPARAM; i++) all[i] = asws_paramDef(i)->name;
+    for (int i = 0; i < ASWS_NPARAM; i++)
+      all[i] = kParam[i].name;
     const char* sug = ys_suggest(name, all, ASWS_NPARAM);
     ys_report(c, ASW_ERR_INVALID, n, "'%s': unknown parameter '%s'%s%s%s", where, name,
               sug ? " (did you mean '" : "", sug ? sug : "", sug ? "'?)" : "");
@@ -111,7 +154,7 @@ static int dimOf(const aswsStudy* s, int p) {
 // Whether design variable p can be one, with the message at node n if not.
 static int checkVariable(ysCtx* c, const aswsStudy* s, int p, struct fy_node* n,
                          const char* where) {
-  const aswsParamDef* d = asws_paramDef(p);
+  const ParamRow* d = &kParam[p];
   if (d->section != 0) {
     ys_report(c, ASW_ERR_INVALID, n,
               "'%s': '%s' is not a cockpit parameter (design variables are parameters of the "
@@ -157,7 +200,7 @@ static void readVariables(ysCtx* c, aswsStudy* s, struct fy_node* on) {
       if (p < 0) continue;
       if (chosen[p]) {
         ys_report(c, ASW_ERR_INVALID, it, "'%s': '%s' is listed twice", where,
-                  asws_paramDef(p)->name);
+                  kParam[p].name);
         continue;
       }
       if (checkVariable(c, s, p, it, where)) chosen[p] = 1;
@@ -165,11 +208,12 @@ static void readVariables(ysCtx* c, aswsStudy* s, struct fy_node* on) {
   } else {
     for (int p = 0; p < ASWS_NPARAM; p++) {
       const int dim = dimOf(s, p);
-      chosen[p] = asws_paramDef(p)->section == 0 && s->swept[p] >= 0 && dim >= 0 &&
-                  s->dims[dim].nf == 1;
+      chosen[p] =
+          kParam[p].section == 0 && s->swept[p] >= 0 && dim >= 0 && s->dims[dim].nf == 1;
     }
     int any = 0;
-    for (int p = 0; p < ASWS_NPARAM; p++) any |= chosen[p];
+    for (int p = 0; p < ASWS_NPARAM; p++)
+      any |= chosen[p];
     if (!any) {
       ys_report(c, ASW_ERR_INVALID, on,
                 "'/optimize': the study sweeps no cockpit parameter on its own (the design "
@@ -190,7 +234,8 @@ static void readVariables(ysCtx* c, aswsStudy* s, struct fy_node* on) {
 // start: {parameter: value}: design variables only, within their bounds.
 static void readStart(ysCtx* c, aswsStudy* s, struct fy_node* on) {
   aswsOptSpec* o = &s->opt;
-  for (int i = 0; i < o->nvar; i++) o->start[i] = 0.5 * (o->lo[i] + o->hi[i]);
+  for (int i = 0; i < o->nvar; i++)
+    o->start[i] = 0.5 * (o->lo[i] + o->hi[i]);
   struct fy_node* st = ys_get(on, "start");
   if (!st || !ys_isMap(st)) return;
   o->has_start = 1;
@@ -201,10 +246,11 @@ static void readStart(ysCtx* c, aswsStudy* s, struct fy_node* on) {
     int p = paramOf(c, kn, "/optimize/start");
     if (p < 0) continue;
     int i = 0;
-    while (i < o->nvar && o->var[i] != p) i++;
+    while (i < o->nvar && o->var[i] != p)
+      i++;
     if (i == o->nvar) {
       ys_report(c, ASW_ERR_INVALID, kn, "'/optimize/start': '%s' is not a design variable",
-                asws_paramDef(p)->name);
+                kParam[p].name);
       continue;
     }
     double v = 0;
@@ -213,7 +259,7 @@ static void readStart(ysCtx* c, aswsStudy* s, struct fy_node* on) {
       ys_report(c, ASW_ERR_RANGE, fy_node_pair_value(pr),
                 "'/optimize/start/%s' = %g %s is outside the variable's sweep (must be >= %g and "
                 "<= %g)",
-                asws_paramDef(p)->name, v, asws_paramDef(p)->unit, o->lo[i], o->hi[i]);
+                kParam[p].name, v, kParam[p].unit, o->lo[i], o->hi[i]);
       continue;
     }
     o->start[i] = v;
@@ -232,7 +278,8 @@ static void countProblems(ysCtx* c, aswsStudy* s, struct fy_node* on) {
     for (int k = 0; k < dm->nf; k++) {
       const int p = s->factors[dm->factor[k]].param;
       if (p < 0) subject = 1;
-      for (int i = 0; i < o->nvar; i++) design |= o->var[i] == p;
+      for (int i = 0; i < o->nvar; i++)
+        design |= o->var[i] == p;
     }
     if (design || subject) continue;
     if (s->method == ASWS_LHS) {
@@ -240,7 +287,7 @@ static void countProblems(ysCtx* c, aswsStudy* s, struct fy_node* on) {
       ys_report(c, ASW_ERR_INVALID, on,
                 "'/optimize': '%s' is swept but not a design variable; in a study sampled by "
                 "'lhs' every swept parameter must be one",
-                asws_paramDef(p)->name);
+                kParam[p].name);
       return;
     }
     n *= dm->n;
@@ -272,8 +319,7 @@ static void sectionHash(struct fy_node* on, char out[65]) {
   free(v);
 }
 
-void asws_optRead(ysCtx* c, aswsStudy* s, struct fy_node* root,
-                  struct fy_node* const* param_node) {
+void asws_optRead(ysCtx* c, aswsStudy* s, struct fy_node* root, struct fy_node* const* param_node) {
   (void)param_node;
   aswsOptSpec* o = &s->opt;
   specDefaults(o);
@@ -316,7 +362,7 @@ void asws_optRead(ysCtx* c, aswsStudy* s, struct fy_node* root,
       if (s->factors[s->swept[o->var[i]]].kind == ASWS_INTERVAL) {
         ys_report(c, ASW_ERR_INVALID, ys_get(on, "on_grid"),
                   "'/optimize/on_grid': '%s' is an interval (it has no levels to keep to)",
-                  asws_paramDef(o->var[i])->name);
+                  kParam[o->var[i]].name);
       }
     }
   }

@@ -39,8 +39,8 @@ const char cmd_optimize_usage[] =
     "directory of another study, 2 file error.\n";
 
 // The convergence plot: per problem the best feasible objective against its evaluations.
-static int writeConvergence(const aswsStudy* s, const aswsOptResult* r, const char* path,
-                            char* msg, size_t cap) {
+static int writeConvergence(const aswsStudy* s, const aswsOptResult* r, const char* path, char* msg,
+                            size_t cap) {
   const int np = r->nproblems;
   aswrSeries* ser = calloc((size_t)(np > 0 ? np : 1), sizeof(*ser));
   float* x = malloc(sizeof(float) * (size_t)(r->neval > 0 ? r->neval : 1));
@@ -94,16 +94,18 @@ static int writeConvergence(const aswsStudy* s, const aswsOptResult* r, const ch
 
 static void printResult(const aswsStudy* s, const aswsOptResult* r) {
   const aswsOptSpec* o = &s->opt;
-  printf("optimize %s: %d problem%s, %lld evaluations (%lld computed now, %lld replayed) in "
-         "%.1f s\n",
-         s->name, r->nproblems, r->nproblems == 1 ? "" : "s", (long long)r->neval,
-         (long long)r->computed, (long long)r->replayed, r->wall_s);
+  printf(
+      "optimize %s: %d problem%s, %lld evaluations (%lld computed now, %lld replayed) in "
+      "%.1f s\n",
+      s->name, r->nproblems, r->nproblems == 1 ? "" : "s", (long long)r->neval,
+      (long long)r->computed, (long long)r->replayed, r->wall_s);
   for (int j = 0; j < r->nproblems; j++) {
     const aswsOptProblem* pb = &r->problems[j];
     printf("  %d %s", j, s->subjects[pb->subject].name);
     for (int p = 0; p < ASWS_NPARAM; p++) {
       int design = 0;
-      for (int i = 0; i < o->nvar; i++) design |= o->var[i] == p;
+      for (int i = 0; i < o->nvar; i++)
+        design |= o->var[i] == p;
       if (s->swept[p] >= 0 && !design) printf(" %s=%g", asws_paramDef(p)->name, pb->p[p]);
     }
     if (pb->best < 0) {
@@ -112,7 +114,8 @@ static void printResult(const aswsStudy* s, const aswsOptResult* r) {
     }
     const aswsOptEval* e = &r->history[pb->best];
     printf(":");
-    for (int i = 0; i < o->nvar; i++) printf(" %s=%.6g", asws_paramDef(o->var[i])->name, e->x[i]);
+    for (int i = 0; i < o->nvar; i++)
+      printf(" %s=%.6g", asws_paramDef(o->var[i])->name, e->x[i]);
     printf("  demand %.4g, margin %.4g N*m (%lld evaluations)\n", e->demand, e->margin,
            (long long)pb->evaluations);
   }
@@ -138,13 +141,18 @@ int cmd_optimize(int argc, char** argv) {
   long threads = 0;
   while ((ch = getopt_long(argc, argv, "o:j:q", opts, NULL)) != -1) {
     switch (ch) {
-      case 'o': o.out_dir = optarg; break;
+      case 'o':
+        o.out_dir = optarg;
+        break;
       case 'j':
         if (cli_parseCount(optarg, "optimize: -j", 1, 1024, &threads) != 0) return CLI_EXIT_USAGE;
         o.threads = (int)threads;
         break;
-      case 'q': quiet = 1; break;
-      default: return cli_badOption("optimize", argv), CLI_EXIT_USAGE;
+      case 'q':
+        quiet = 1;
+        break;
+      default:
+        return cli_badOption("optimize", argv), CLI_EXIT_USAGE;
     }
   }
   const char* study = optind < argc ? argv[optind] : NULL;
@@ -181,9 +189,10 @@ int cmd_optimize(int argc, char** argv) {
   aswsOptResult r;
   int rc = asws_optimize(&s, &o, &r);
   if (r.signal) {
-    cli_error("optimize: stopped by signal %d after %lld evaluations this session (recorded in "
-              "%s/evaluations.jsonl); the same command resumes",
-              r.signal, (long long)r.computed, o.out_dir);
+    cli_error(
+        "optimize: stopped by signal %d after %lld evaluations this session (recorded in "
+        "%s/evaluations.jsonl); the same command resumes",
+        r.signal, (long long)r.computed, o.out_dir);
   } else if (rc != 0 && rc != CLI_EXIT_FAILED) {
     cli_error("optimize: %s", r.msg);
   } else {

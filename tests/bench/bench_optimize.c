@@ -28,8 +28,8 @@ static int loadWithOptimize(aswsStudy* s, const char* rel) {
   if (!t) return free(text), -1;
   memcpy(t + len, sec, sizeof(sec));
   aswError err;
-  aswStatus st = asws_loadStudyString(s, t, len + sizeof(sec) - 1, rel, dir, fixture_modelsDir(),
-                                      &err);
+  aswStatus st =
+      asws_loadStudyString(s, t, len + sizeof(sec) - 1, rel, dir, fixture_modelsDir(), &err);
   free(t);
   if (st != ASW_OK) fprintf(stderr, "bench_optimize: %s\n", err.msg);
   return st == ASW_OK ? 0 : -1;
@@ -39,7 +39,8 @@ static int loadWithOptimize(aswsStudy* s, const char* rel) {
 // `threads` threads; the best feasible demand of each problem into best[] (NaN: none).
 static double gridSweep(const aswsStudy* s, int threads, double* best) {
   const int np = s->opt.nproblems;
-  for (int j = 0; j < np; j++) best[j] = (double)NAN;
+  for (int j = 0; j < np; j++)
+    best[j] = (double)NAN;
   aswsOptEval* ev = calloc((size_t)s->ncases, sizeof(*ev));
   if (!ev) return -1;
   const double t0 = bench_now();
@@ -68,7 +69,8 @@ static double gridSweep(const aswsStudy* s, int threads, double* best) {
       int same = si == subj;
       for (int k = 0; k < ASWS_NPARAM && same; k++) {
         int design = 0;
-        for (int v = 0; v < s->opt.nvar; v++) design |= s->opt.var[v] == k;
+        for (int v = 0; v < s->opt.nvar; v++)
+          design |= s->opt.var[v] == k;
         same = design || p[k] == q[k];
       }
       if (same && ev[i].feasible && !(ev[i].demand >= best[j])) best[j] = ev[i].demand;
@@ -88,8 +90,8 @@ static void benchStudy(const char* rel) {
     return;
   }
   const double gwall = gridSweep(&s, 2, gbest);
-  printf("  %s: %d problem%s, grid %lld cases (%.1f per problem), %.0f cases/s on 2 threads\n",
-         rel, np, np == 1 ? "" : "s", (long long)s.ncases, (double)s.ncases / np,
+  printf("  %s: %d problem%s, grid %lld cases (%.1f per problem), %.0f cases/s on 2 threads\n", rel,
+         np, np == 1 ? "" : "s", (long long)s.ncases, (double)s.ncases / np,
          (double)s.ncases / gwall);
   for (int threads = 1; threads <= 2; threads++) {
     aswsOptOptions o;
@@ -112,14 +114,16 @@ static void benchStudy(const char* rel) {
       below += rel_d < 0;
       if (rel_d > worst) worst = rel_d;
     }
-    printf("    optimize -j%d: %lld evaluations (%.1f per problem, grid/optimizer %.2f) in %.2f s, "
-           "%.0f evaluations/s\n",
-           threads, (long long)r.computed, (double)r.computed / np,
-           (double)s.ncases / (double)r.computed, r.wall_s, (double)r.computed / r.wall_s);
+    printf(
+        "    optimize -j%d: %lld evaluations (%.1f per problem, grid/optimizer %.2f) in %.2f s, "
+        "%.0f evaluations/s\n",
+        threads, (long long)r.computed, (double)r.computed / np,
+        (double)s.ncases / (double)r.computed, r.wall_s, (double)r.computed / r.wall_s);
     if (threads == 1) {
-      printf("      against the grid: %d of %d problems within 0.5 %% of its best demand (%d "
-             "below it), the worst %+.1f %%\n",
-             reached, found, below, 100 * worst);
+      printf(
+          "      against the grid: %d of %d problems within 0.5 %% of its best demand (%d "
+          "below it), the worst %+.1f %%\n",
+          reached, found, below, 100 * worst);
     }
     asws_optResultFree(&r);
   }

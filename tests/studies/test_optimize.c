@@ -17,15 +17,15 @@
 
 // A two-variable study whose grid is fine enough to stand for the continuous optimum: 31 knob
 // positions x 17 knob heights (527 cases) on the corrected model, a short turn at 10 Hz.
-#define FINE_STUDY                                                    \
-  "study: opt-fine\n"                                                 \
-  "model: corrected\n"                                                \
-  "task:\n"                                                           \
-  "  turn: {from_deg: 0, to_deg: 120, duration_s: 4}\n"              \
-  "  rate_hz: 10\n"                                                   \
-  "  steering: {mode: torque, torque_Nm: 1.0}\n"                      \
-  "cockpit:\n"                                                        \
-  "  knob_angle_deg: {from: -150, to: 0, step: 5}\n"                  \
+#define FINE_STUDY                                      \
+  "study: opt-fine\n"                                   \
+  "model: corrected\n"                                  \
+  "task:\n"                                             \
+  "  turn: {from_deg: 0, to_deg: 120, duration_s: 4}\n" \
+  "  rate_hz: 10\n"                                     \
+  "  steering: {mode: torque, torque_Nm: 1.0}\n"        \
+  "cockpit:\n"                                          \
+  "  knob_angle_deg: {from: -150, to: 0, step: 5}\n"    \
   "  knob_height_mm: {from: 20, to: 100, step: 5}\n"
 
 // The optimize section's head of the tests on FINE_STUDY: only cases within the joint ranges are
@@ -102,8 +102,8 @@ static void checkFeasibleCase(const aswsStudy* s, const aswsOptProblem* pb, doub
   cr_expect(res.demand_peak == demand, "demand %.17g at the optimum, %.17g reported",
             res.demand_peak, demand);
   if (s->opt.has_min_margin) {
-    cr_expect(res.margin_min >= s->opt.min_margin, "margin %g below the minimum %g",
-              res.margin_min, s->opt.min_margin);
+    cr_expect(res.margin_min >= s->opt.min_margin, "margin %g below the minimum %g", res.margin_min,
+              s->opt.min_margin);
   }
 }
 
@@ -153,10 +153,11 @@ Test(optimize, reaches_grid_optimum_with_tenfold_fewer_evaluations, .timeout = 3
                                       2);
   GridBest g = gridBest(&s);
   cr_assert_geq(g.idx, 0, "no feasible case in the sweep");
-  cr_log_info("grid optimum %.6f (case %lld of %lld); optimizer on the grid %.6f in %lld "
-              "evaluations",
-              g.demand, (long long)g.idx, (long long)g.cases, e->demand,
-              (long long)r.problems[0].evaluations);
+  cr_log_info(
+      "grid optimum %.6f (case %lld of %lld); optimizer on the grid %.6f in %lld "
+      "evaluations",
+      g.demand, (long long)g.idx, (long long)g.cases, e->demand,
+      (long long)r.problems[0].evaluations);
   cr_expect_leq(e->demand, g.demand + DEMAND_TOL);
   cr_expect_geq(e->demand, g.demand, "below the grid optimum while on the grid");
   cr_expect_leq(r.problems[0].evaluations * 10, g.cases, "%lld evaluations for %lld cases",
@@ -166,8 +167,8 @@ Test(optimize, reaches_grid_optimum_with_tenfold_fewer_evaluations, .timeout = 3
   finish(&s, &r);
 
   // The continuous box: the default algorithms and starts, budgets within a tenth of the grid.
-  e = optimizeFine(&s, &r, OPT_HEAD "  global: {max_evaluations: 30}\n  local: {max_evaluations: 10}\n",
-                   2);
+  e = optimizeFine(&s, &r,
+                   OPT_HEAD "  global: {max_evaluations: 30}\n  local: {max_evaluations: 10}\n", 2);
   cr_log_info("continuous optimum %.6f at %g deg, %g mm in %lld evaluations", e->demand, e->x[0],
               e->x[1], (long long)r.problems[0].evaluations);
   cr_expect_leq(e->demand, g.demand + DEMAND_TOL);
@@ -232,7 +233,8 @@ Test(optimize, infeasible_start_is_handled, .timeout = 300) {
   cr_assert_gt(r.neval, 1);
   cr_expect(!r.history[0].feasible, "the first evaluation is the start");
   cr_expect_geq(r.history[0].value, ASWS_OPT_PENALTY);
-  for (int64_t k = 0; k < r.neval; k++) cr_expect(isfinite(r.history[k].value));
+  for (int64_t k = 0; k < r.neval; k++)
+    cr_expect(isfinite(r.history[k].value));
   cr_log_info("from the infeasible start (status %d): feasible after %lld evaluations, demand %g",
               e0.status, (long long)(r.problems[0].best + 1), e->demand);
   checkFeasibleCase(&s, &r.problems[0], e->demand);
@@ -241,18 +243,18 @@ Test(optimize, infeasible_start_is_handled, .timeout = 300) {
 
 // Two subjects (two problems), CRS2 (random) and two local starts: one thread and two give the
 // same history bit for bit, and another seed gives another CRS2 sequence.
-#define TWO_SUBJECTS                                                  \
-  "study: opt-threads\n"                                              \
-  "model: corrected\n"                                                \
-  "task:\n"                                                           \
-  "  turn: {from_deg: 0, to_deg: 90, duration_s: 3}\n"               \
-  "  rate_hz: 10\n"                                                   \
-  "  steering: {mode: torque, torque_Nm: [0.5, 1.5]}\n"               \
-  "cockpit:\n"                                                        \
-  "  knob_angle_deg: {from: -150, to: 0, step: 30}\n"                 \
-  "  knob_height_mm: [30, 90]\n"                                      \
-  "subjects:\n"                                                       \
-  "  - profile: reference\n"                                          \
+#define TWO_SUBJECTS                                    \
+  "study: opt-threads\n"                                \
+  "model: corrected\n"                                  \
+  "task:\n"                                             \
+  "  turn: {from_deg: 0, to_deg: 90, duration_s: 3}\n"  \
+  "  rate_hz: 10\n"                                     \
+  "  steering: {mode: torque, torque_Nm: [0.5, 1.5]}\n" \
+  "cockpit:\n"                                          \
+  "  knob_angle_deg: {from: -150, to: 0, step: 30}\n"   \
+  "  knob_height_mm: [30, 90]\n"                        \
+  "subjects:\n"                                         \
+  "  - profile: reference\n"                            \
   "  - profile: c7_tetraplegia\n"
 
 static void sameHistory(const aswsOptResult* a, const aswsOptResult* b) {
@@ -323,7 +325,8 @@ Test(optimize, resume_from_a_cut_log_gives_the_same_optimum, .timeout = 300) {
   char* text = fixture_readAll(log, &len);
   cr_assert_not_null(text);
   size_t lines = 0, cut = 0;
-  for (size_t k = 0; k < len; k++) lines += text[k] == '\n';
+  for (size_t k = 0; k < len; k++)
+    lines += text[k] == '\n';
   for (size_t k = 0, seen = 0; k < len && !cut; k++) {
     if (text[k] == '\n' && ++seen == lines / 2) cut = k + 1 + 20;
   }
