@@ -388,6 +388,12 @@ int asws_optOpenDir(const aswsStudy* s, const char* dir, const char* command_lin
   char man[4200];
   snprintf(man, sizeof(man), "%s/optimize.json", dir);
   int rc = lockDir(dir, &l->lockfd, msg, cap);
+  // The log is appended to without following links (aswio_appendLine): refuse one at once,
+  // before anything is computed, rather than at the first append.
+  if (rc == 0 && lstat(l->path, &st) == 0 && !S_ISREG(st.st_mode)) {
+    snprintf(msg, cap, "%s: not a regular file (a symbolic link?); refused", l->path);
+    rc = 2;
+  }
   if (rc == 0) {
     if (lstat(man, &st) == 0) {
       rc = checkManifest(s, man, msg, cap);

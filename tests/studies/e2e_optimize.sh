@@ -5,7 +5,7 @@
 # -9 part way and the same command again give the uninterrupted result, the evaluations replayed
 # (not computed again); SIGTERM stops it with 143 and it resumes likewise; another optimize
 # section in the same directory is refused; a planted symbolic link at optimize.h5 is replaced,
-# its target untouched; bad use exits 1. Exit 0 pass, 77 skip, else fail.
+# its target untouched, one at evaluations.jsonl refused; bad use exits 1. Exit 0 pass, 77 skip, else fail.
 set -u
 . "${ASW_ROOT:-.}/tests/common/e2e.sh"
 need_py h5py
@@ -89,6 +89,10 @@ cmp -s "$T/keep.h5" "$T/ref/optimize.h5"; check $? "optimize.h5 of the refused d
 mkdir -p "$T/l"; echo victim > "$T/victim"; ln -s "$T/victim" "$T/l/optimize.h5"
 "$BIN" optimize "$STUDY" -o "$T/l" -j 2 -q; done_rc $?; check $? "optimize over a planted link"
 [ "$(cat "$T/victim")" = victim ] && [ ! -L "$T/l/optimize.h5" ]; check $? "the link's target untouched, optimize.h5 a file"
+
+mkdir -p "$T/l2"; ln -s "$T/victim" "$T/l2/evaluations.jsonl"
+expect 2 "not a regular file" optimize "$STUDY" -o "$T/l2"
+[ "$(cat "$T/victim")" = victim ]; check $? "a link at evaluations.jsonl refused, its target untouched"
 
 # 7. Bad use.
 expect 1 "give a study file and -o OUT" optimize "$STUDY"
