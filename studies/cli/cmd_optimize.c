@@ -51,7 +51,7 @@ static int writeConvergence(const aswsStudy* s, const aswsOptResult* r, const ch
     snprintf(msg, cap, "out of memory");
     return -1;
   }
-  double ymin = INFINITY, ymax = -INFINITY, best = (double)NAN;
+  double ymin = (double)INFINITY, ymax = -(double)INFINITY, best = (double)NAN;
   int64_t k0 = 0, xmax = 1;
   for (int64_t k = 0; k <= r->neval; k++) {
     if (k == r->neval || (k > 0 && r->history[k].problem != r->history[k - 1].problem)) {

@@ -2,7 +2,7 @@
 # make tsan: the study runner under ThreadSanitizer (clang, libomp with its archer tool, so that
 # OpenMP's own synchronization is seen). Parallel runs over several shards, a resume, and the
 # determinism check (-j2 against -j1, dataset by dataset); any data race report stops the
-# binary with exit 66 and fails the script. Prints a closing line with the counts.
+# binary with exit 66 and fails the script. Then an optimization (armsweep optimize) on two threads. Prints a closing line with the counts.
 set -u
 BUILD=${BUILD:-build-tsan}
 BIN="$PWD/$BUILD/armsweep"
@@ -39,5 +39,7 @@ check "reach filter and envelopes, -j2" \
   "$BIN" run studies/knob-placement.yaml -o "$tmp/k" -j 2 --limit 32 --shard-cases 4 --quiet
 # Exit 3: complete, with the case out of reach that the study holds on purpose.
 check "reach and clearance study, -j2" exits 3 "$BIN" run tests/studies/reach.yaml -o "$tmp/r" -j 2 --quiet
+# The optimizer: six problems, their local runs side by side, the log appended from both threads.
+check "optimize, -j2" "$BIN" optimize tests/studies/optimize.yaml -o "$tmp/o" -j 2 --quiet
 echo "tsan: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
