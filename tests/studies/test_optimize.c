@@ -379,3 +379,46 @@ Test(optimize, problems_are_subjects_times_other_levels) {
   asws_freeStudy(&s);
   free(t);
 }
+
+// Reach and clearance: the wheel from 400 mm to 2000 mm forward of the shoulder (far beyond
+// reach) with the reach filter and the default cockpit mesh. Filtered cases are infeasible, the
+// optimum is within reach and clears the cockpit.
+Test(optimize, reach_and_clearance_constraints_hold, .timeout = 300) {
+  static const char text[] =
+      "study: opt-reach\n"
+      "model: paper\n"
+      "task:\n"
+      "  turn: {from_deg: 0, to_deg: 60, duration_s: 1}\n"
+      "  rate_hz: 10\n"
+      "cockpit:\n"
+      "  center_x_mm: {from: 400, to: 2000, count: 9}\n"
+      "  knob_angle_deg: {from: -120, to: -60, step: 15}\n"
+      "geometry:\n"
+      "  reach_filter: true\n"
+      "  reach_kind: hull\n"
+      "  reach_samples: 20000\n"
+      "  cockpit_mesh: geometry/cockpit-default.off\n"
+      "optimize:\n"
+      "  global: {max_evaluations: 20}\n"
+      "  local: {max_evaluations: 10, starts: 1}\n";
+  aswsStudy s;
+  load(&s, text);
+  aswsOptResult r;
+  int rc = run(&s, 2, NULL, &r);
+  cr_assert_eq(rc, 0, "rc %d: %s", rc, r.msg);
+  const aswsOptEval* e = optimum(&r, 0);
+  cr_expect_eq(e->reach_share, 1);
+  cr_expect(e->clearance >= 0, "clearance %g mm at the optimum", e->clearance);
+  int out = 0;
+  for (int64_t k = 0; k < r.neval; k++) {
+    const aswsOptEval* h = &r.history[k];
+    if (h->status == ASWS_CASE_OUT_OF_REACH) {
+      out++;
+      cr_expect(!h->feasible);
+      cr_expect_gt(h->value, ASWS_OPT_PENALTY, "the share outside is in the violation");
+    }
+  }
+  cr_expect_gt(out, 0, "no evaluation out of reach: the test shows nothing");
+  checkFeasibleCase(&s, &r.problems[0], e->demand);
+  finish(&s, &r);
+}
