@@ -414,11 +414,11 @@ static int chooseStarts(const Ctx* X, int problem, const Evals* g, double u0[][A
     ns++;
   }
   if (g && g->n > 0) {
-    const aswsOptEval** order = malloc((size_t)g->n * sizeof(*order));
+    const aswsOptEval** order = malloc((size_t)g->n * sizeof(const aswsOptEval*));
     if (!order) return -1;
     for (int64_t k = 0; k < g->n; k++)
       order[k] = &g->v[k];
-    qsort(order, (size_t)g->n, sizeof(*order), cmpValue);
+    qsort(order, (size_t)g->n, sizeof(const aswsOptEval*), cmpValue);
     for (int64_t k = 0; k < g->n && ns < o->starts; k++) {
       int apart = 1;
       for (int j = 0; j < ns && apart; j++) {
@@ -433,7 +433,8 @@ static int chooseStarts(const Ctx* X, int problem, const Evals* g, double u0[][A
   }
   for (; ns < o->starts; ns++) {
     for (int i = 0; i < o->nvar; i++) {
-      u0[ns][i] = asws_hashUniform(o->seed, (uint64_t)problem, (uint64_t)(ns * o->nvar + i));
+      u0[ns][i] = asws_hashUniform(o->seed, (uint64_t)problem,
+                                   (uint64_t)ns * (uint64_t)o->nvar + (uint64_t)i);
     }
   }
   return ns;
